@@ -1,0 +1,19 @@
+"""Doctest namespace: docstring examples may use ``np`` and the public ``horn`` names.
+
+The examples of ``horn.symbolic`` see only that module's own names, such as its symbolic ``skew``.
+"""
+import numpy as np
+import pytest
+
+import horn
+
+
+@pytest.fixture(autouse=True)
+def _doctest_names(request, doctest_namespace):
+    numeric = not request.node.name.startswith("horn.symbolic")
+    doctest_namespace["np"] = np
+    for name in horn.__all__:
+        if numeric:
+            doctest_namespace[name] = getattr(horn, name)
+        else:
+            doctest_namespace.pop(name, None)

@@ -1,0 +1,104 @@
+"""Chapter *The essential matrix and its constraints*.
+
+Nine entries, six degrees of freedom: an essential matrix satisfies three
+polynomial constraints.  One is ``det E = 0`` (section 2); all of them together
+are the cubic matrix identity ``2 E E^T E - Tr(E E^T) E = 0``, which holds for
+``E = B R`` with every ``b`` and every rotation ``R``.
+"""
+from typing import NamedTuple
+
+import numpy as np
+
+from ._array import (DEFAULT_TOL, _where, as_matrices, det, frobenius, matmul, max_abs,
+                     require_nonzero, trace, transpose)
+
+
+class Residual(NamedTuple):
+    """Scale-free residuals of the two essential-matrix constraints."""
+
+    det: np.ndarray
+    """``|det E| / |E|_F^3``."""
+    cubic: np.ndarray
+    """``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``."""
+
+
+def _normalized(E):
+    """E divided by its largest absolute entry (zero members left as they are)."""
+    s = max_abs(E, (-2, -1))
+    return E / np.where(s > 0, s, 1.0)
+
+
+def essential_residual(E):
+    """How far ``E`` is from an essential matrix, independent of its scale.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+        Not the zero matrix.
+
+    Returns
+    -------
+    Residual
+        ``det``: ``|det E| / |E|_F^3`` (the constraint stated in section 2);
+        ``cubic``: ``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``, which is zero
+        exactly for the essential matrices (the non-zero ``E`` whose singular
+        values are ``s, s, 0``).  Each has shape ``(...)``; both are unchanged
+        when ``E`` is multiplied by any non-zero number.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf entries, or the zero matrix.
+
+    Examples
+    --------
+    >>> E = essential([1.0, 2.0, 2.0], rodrigues([0, 0, 1], 0.3))
+    >>> bool(essential_residual(E).cubic < 1e-15)
+    True
+    >>> essential_residual(np.eye(3))  # a rotation is far from essential
+    Residual(det=np.float64(0.1924500897298753), cubic=np.float64(0.33333333333333337))
+    """
+    E = as_matrices(E)
+    require_nonzero(E, "E", "the zero matrix has no baseline and no rotation")
+    En = _normalized(E)
+    f = frobenius(En)
+    EEt = matmul(En, transpose(En))
+    cubic = 2.0 * matmul(EEt, En) - trace(EEt)[..., None, None] * En
+    return Residual(det=np.abs(det(En)) / f**3, cubic=frobenius(cubic) / f**3)
+
+
+def is_essential(E, tol=DEFAULT_TOL):
+    """Whether ``E`` is an essential matrix within ``tol`` (both residuals at most ``tol``).
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+    tol : float
+        Bound on the scale-free residuals of :func:`essential_residual`.
+
+    Returns
+    -------
+    ok : bool or ndarray of bool, shape (...)
+
+    Examples
+    --------
+    >>> bool(is_essential(skew([0, 0, 1e-150])))
+    True
+    >>> bool(is_essential([[1, 0, 0], [0, 1, 0], [0, 0, 1e-3]]))
+    False
+    """
+    res = essential_residual(E)
+    return (res.det <= tol) & (res.cubic <= tol)
+
+
+def require_essential(E, tol=DEFAULT_TOL):
+    """Raise ValueError unless every member of ``E`` is essential within ``tol``."""
+    res = essential_residual(E)
+    worst = np.maximum(res.det, res.cubic)
+    bad = ~(worst <= tol)
+    if bad.any():
+        raise ValueError(
+            f"E is not an essential matrix within tol={tol:g}: scale-free residual "
+            f"{worst[bad].max():.3g}{_where(bad)}; project it onto the essential matrices first, "
+            "raise tol, or pass check=False to skip this test")
+

@@ -1,0 +1,73 @@
+"""Chapter *Notation*: the paper's conventions and how they map to OpenCV / Hartley-Zisserman.
+
+The paper: ``l`` is the ray to a scene point from the left centre of projection,
+in left camera coordinates; ``r`` the ray from the right centre, in right
+camera coordinates; ``r' = R r`` the same ray in left coordinates; ``b`` the
+right centre in left coordinates.  A point is ``P_left = R P_right + b`` and
+the rays satisfy ``l^T E r = 0`` with ``E = B R``.
+
+OpenCV and Hartley-Zisserman write ``x2^T E x1 = 0`` with ``x2 = R x1 + t``.
+Both are the same equation when OpenCV's *first* camera is the paper's
+*right* camera and its *second* camera the paper's *left* one::
+
+    x1 = r,  x2 = l,  R_cv = R,  t_cv = b,  E_cv = E
+
+Taking the left camera as OpenCV's first instead swaps the roles: see
+:func:`swap_cameras`, which transposes ``E``.
+"""
+from ._array import as_matrices, as_vectors, matvec, transpose
+
+
+def to_opencv(b, R):
+    """OpenCV's ``(R, t)`` for the paper's ``(b, R)``, with OpenCV's camera 1 the paper's right camera.
+
+    Parameters
+    ----------
+    b : array_like, shape (..., 3)
+    R : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    R_cv : ndarray, shape (..., 3, 3)
+        Equal to ``R``.
+    t_cv : ndarray, shape (..., 3)
+        Equal to ``b``.  OpenCV's ``points1`` are then the right rays ``r`` and
+        its ``points2`` the left rays ``l``, and ``E`` is the same matrix.
+
+    Examples
+    --------
+    >>> R_cv, t_cv = to_opencv([1.0, 0, 0], np.eye(3))
+    >>> t_cv
+    array([1., 0., 0.])
+    """
+    return as_matrices(R, "R"), as_vectors(b, "b")
+
+
+def from_opencv(R_cv, t_cv):
+    """The paper's ``(b, R)`` for OpenCV's ``(R, t)``, the inverse of :func:`to_opencv`.
+
+    Examples
+    --------
+    >>> b, R = from_opencv(np.eye(3), [0, 0, 1])
+    >>> b
+    array([0., 0., 1.])
+    """
+    return as_vectors(t_cv, "t_cv"), as_matrices(R_cv, "R_cv")
+
+
+def swap_cameras(b, R):
+    """The pose with the roles of the two cameras exchanged: ``(-R^T b, R^T)``.
+
+    If ``(b, R)`` has essential matrix ``E``, the swapped pose has ``E^T``.
+    Use it when OpenCV's first camera is the paper's *left* camera.
+
+    Examples
+    --------
+    >>> b = np.array([1.0, 2, 3]); R = rodrigues([0, 0, 1], 0.5)
+    >>> b2, R2 = swap_cameras(b, R)
+    >>> np.allclose(essential(b2, R2), essential(b, R).T)
+    True
+    """
+    b = as_vectors(b, "b")
+    Rt = transpose(as_matrices(R, "R"))
+    return -matvec(Rt, b), Rt

@@ -1,0 +1,187 @@
+"""Random rotations, essential matrices and synthetic two-camera scenes for tests and chapters."""
+from typing import NamedTuple
+
+import numpy as np
+
+from ._array import as_matrices, as_real, as_vectors, dot, matvec, require_nonzero, require_rotation, transpose
+from .coplanarity import essential
+from .solutions import rodrigues
+
+
+def rotation_from_quaternion(q):
+    """The rotation ``M(q) / (q . q)`` of a non-zero quaternion ``q = (w, x, y, z)``.
+
+    This Euler-Rodrigues form reaches every rotation, half-turns included
+    (``w = 0``), and ``q`` and ``-q`` give the same rotation.
+
+    Parameters
+    ----------
+    q : array_like, shape (..., 4)
+
+    Returns
+    -------
+    R : ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> rotation_from_quaternion([0, 0, 0, 1])  # a half-turn about z
+    array([[-1.,  0.,  0.],
+           [ 0., -1.,  0.],
+           [ 0.,  0.,  1.]])
+    """
+    q = as_real(q, "q", (4,))
+    require_nonzero(q, "q", "a zero quaternion is no rotation")
+    q = q / np.abs(q).max(axis=-1, keepdims=True)
+    w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
+    M = np.stack([
+        np.stack([w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y)], -1),
+        np.stack([2*(x*y + w*z), w*w - x*x + y*y - z*z, 2*(y*z - w*x)], -1),
+        np.stack([2*(x*z - w*y), 2*(y*z + w*x), w*w - x*x - y*y + z*z], -1)], -2)
+    return M / (w*w + x*x + y*y + z*z)[..., None, None]
+
+
+def _shape(size):
+    return () if size is None else tuple(np.atleast_1d(size).astype(int))
+
+
+def random_rotation(rng=None, size=None):
+    """Rotations drawn uniformly (Haar measure) from SO(3).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator or int or None
+        Generator, or seed for ``numpy.random.default_rng``.
+    size : int or tuple of int or None
+        Stack shape; None for one rotation.
+
+    Returns
+    -------
+    R : ndarray, shape (*size, 3, 3)
+
+    Examples
+    --------
+    >>> R = random_rotation(0, size=5)
+    >>> R.shape, np.allclose(R @ R.transpose(0, 2, 1), np.eye(3))
+    ((5, 3, 3), True)
+    """
+    rng = np.random.default_rng(rng)
+    q = rng.standard_normal(_shape(size) + (4,))
+    return rotation_from_quaternion(q)
+
+
+class Pose(NamedTuple):
+    """An essential matrix with the baseline and rotation it was made from."""
+
+    E: np.ndarray
+    b: np.ndarray
+    R: np.ndarray
+
+
+def random_essential(rng=None, size=None):
+    """Essential matrices ``E = B R`` with ``b`` Gaussian and ``R`` uniform.
+
+    Parameters
+    ----------
+    rng, size
+        As in :func:`random_rotation`.
+
+    Returns
+    -------
+    Pose
+        ``E`` (*size, 3, 3), ``b`` (*size, 3), ``R`` (*size, 3, 3).
+
+    Examples
+    --------
+    >>> E, b, R = random_essential(1, size=(2, 3))
+    >>> E.shape, b.shape
+    ((2, 3, 3, 3), (2, 3, 3))
+    """
+    rng = np.random.default_rng(rng)
+    R = random_rotation(rng, size)
+    b = rng.standard_normal(_shape(size) + (3,))
+    return Pose(essential(b, R), b, R)
+
+
+class Scene(NamedTuple):
+    """Points seen by two cameras, with the rays to them and the true pose."""
+
+    points: np.ndarray
+    """Scene points in left camera coordinates, (n, 3)."""
+    l: np.ndarray
+    """Left rays in left coordinates, scaled to unit z: the image points (x, y, 1), (n, 3)."""
+    r: np.ndarray
+    """Right rays in right coordinates, scaled to unit z, (n, 3)."""
+    b: np.ndarray
+    """Baseline, (3,)."""
+    R: np.ndarray
+    """Rotation from right to left camera coordinates, (3, 3)."""
+    E: np.ndarray
+    """``B R``, (3, 3)."""
+
+
+def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
+    """``n`` random points in front of two cameras, and the rays to them.
+
+    The left camera sits at the origin looking along +z; the right one sits at
+    ``b`` with orientation ``R`` (right coordinates to left).  Points are drawn
+    in the left camera's view (depth in ``depth``, ``|x|, |y| <= fov * z / 2``)
+    and kept if they are at least 0.1 in front of the right camera too.  Each
+    ray is scaled to unit z, so ``alpha`` and ``beta`` of eq 1 are the depths.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator or int or None
+    n : int
+    b : array_like, shape (3,), optional
+        Default: a random direction of length 1.
+    R : array_like, shape (3, 3), optional
+        Default: a random rotation of at most 0.5 rad.
+    depth : (float, float)
+    fov : float
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    ValueError
+        If the right camera sees too few of the drawn points.
+
+    Examples
+    --------
+    >>> s = synthetic_scene(0, n=6)
+    >>> s.l.shape, bool(np.allclose(s.l[:, 2], 1))
+    ((6, 3), True)
+    >>> np.abs(coplanarity(s.l, s.r, s.b, s.R)).max() < 1e-12
+    np.True_
+    """
+    rng = np.random.default_rng(rng)
+    if b is None:
+        b = rng.standard_normal(3)
+        b /= np.sqrt(dot(b, b))
+    if R is None:
+        R = rodrigues(rng.standard_normal(3), rng.uniform(0.0, 0.5))
+    b = as_vectors(b, "b")
+    R = as_matrices(R, "R")
+    require_rotation(R)
+    if b.shape != (3,) or R.shape != (3, 3):
+        raise ValueError("synthetic_scene makes one scene: b must have shape (3,) and R shape (3, 3)")
+    kept = []
+    total = 0
+    for _ in range(100):
+        z = rng.uniform(depth[0], depth[1], 4 * n)
+        xy = rng.uniform(-0.5, 0.5, (4 * n, 2)) * fov * z[:, None]
+        P = np.column_stack([xy, z])
+        Pr = matvec(transpose(R), P - b)
+        good = Pr[:, 2] >= 0.1
+        kept.append(P[good])
+        total += int(good.sum())
+        if total >= n:
+            break
+    else:
+        raise ValueError("the right camera sees too few points of the left camera's view; "
+                         "choose b and R so that the cameras look at a common region")
+    P = np.concatenate(kept)[:n]
+    Pr = matvec(transpose(R), P - b)
+    return Scene(P, P / P[:, 2:], Pr / Pr[:, 2:], b, R, essential(b, R))
