@@ -1,0 +1,56 @@
+import numpy as np
+import pytest
+from hypothesis import given
+
+import horn
+from conftest import baselines, rotations
+
+
+@given(baselines, baselines)
+def test_skew_is_the_cross_product(b, v):
+    assert np.allclose(horn.skew(b) @ v, np.cross(b, v), atol=1e-15)
+    assert np.array_equal(horn.skew(b).T, -horn.skew(b))
+
+
+@given(baselines)
+def test_unskew_inverts_skew(b):
+    assert np.array_equal(horn.unskew(horn.skew(b)), b)
+
+
+def test_unskew_rejects_a_matrix_that_is_not_skew():
+    with pytest.raises(ValueError, match="not skew-symmetric"):
+        horn.unskew(np.eye(3))
+
+
+@given(baselines, rotations)
+def test_essential_is_B_times_R(b, R):
+    assert np.allclose(horn.essential(b, R), horn.skew(b) @ R, atol=1e-15)
+
+
+def test_essential_rejects_a_matrix_that_is_not_a_rotation():
+    with pytest.raises(ValueError, match="not orthonormal"):
+        horn.essential([1, 0, 0], 2 * np.eye(3))
+    with pytest.raises(ValueError, match="reflection"):
+        horn.essential([1, 0, 0], np.diag([1.0, 1.0, -1.0]))
+
+
+def test_coplanarity_vanishes_on_a_scene_and_equals_lTEr():
+    s = horn.synthetic_scene(3, 50)
+    res = horn.coplanarity(s.l, s.r, s.b, s.R)
+    assert res.shape == (50,)
+    assert np.abs(res).max() < 1e-12
+    rng = np.random.default_rng(4)
+    l, r = rng.standard_normal((2, 50, 3))
+    res = horn.coplanarity(l, r, s.b, s.R)
+    assert np.abs(res).min() > 0
+    assert np.allclose(res, np.einsum("ni,ij,nj->n", l, s.E, r))
+
+
+def test_coplanarity_broadcasts_over_poses():
+    E, b, R = horn.random_essential(5, size=4)
+    l = np.random.default_rng(6).standard_normal((4, 7, 3))
+    r = np.random.default_rng(7).standard_normal((4, 7, 3))
+    res = horn.coplanarity(l, r, b[:, None], R[:, None])
+    assert res.shape == (4, 7)
+    for k in range(4):
+        assert np.array_equal(res[k], horn.coplanarity(l[k], r[k], b[k], R[k]))

@@ -1,0 +1,53 @@
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given
+from hypothesis.extra.numpy import arrays
+from hypothesis import strategies as st
+
+import horn
+from conftest import baselines, rotations
+
+small_ints = arrays(np.int64, (3, 3), elements=st.integers(-9, 9))
+
+
+@given(small_ints)
+def test_cofactors_is_sympys_cofactor_matrix_and_its_transpose_the_adjugate(M):
+    exact = sp.Matrix(M.tolist())
+    C = horn.cofactors(M)
+    assert sp.Matrix(C.astype(int).tolist()) == exact.cofactor_matrix()
+    assert sp.Matrix(C.T.astype(int).tolist()) == exact.adjugate()
+    assert np.array_equal(C, np.rint(C))
+
+
+def test_cofactor_statement_symbolically():
+    E = sp.Matrix(3, 3, sp.symbols("e0:9"))
+    cols = [E[:, j] for j in range(3)]
+    C = sp.Matrix.hstack(cols[1].cross(cols[2]), cols[2].cross(cols[0]), cols[0].cross(cols[1]))
+    assert sp.expand(C - E.cofactor_matrix()) == sp.zeros(3)
+    assert sp.expand(C.T - E.adjugate()) == sp.zeros(3)
+
+
+@given(baselines, rotations)
+def test_cofactors_of_essential_is_bbT_R(b, R):
+    assert np.allclose(horn.cofactors(horn.essential(b, R)), np.outer(b, b) @ R, atol=1e-14)
+
+
+@given(baselines, rotations)
+def test_rotation_eq_24_gives_R_for_b_and_FR_for_minus_b(b, R):
+    E = horn.essential(b, R)
+    assert np.abs(horn.rotation(E, b) - R).max() < 1e-12
+    assert np.abs(horn.rotation(E, -b) - horn.flip(b) @ R).max() < 1e-12
+
+
+def test_rotation_rejects_a_baseline_that_is_not_of_E():
+    E, b, R = horn.random_essential(3)
+    with pytest.raises(ValueError, match="not a baseline of E"):
+        horn.rotation(E, b + [0.1, 0, 0])
+    with pytest.raises(ValueError, match="zero"):
+        horn.rotation(E, [0, 0, 0])
+
+
+def test_singular_matrix_cofactors_need_no_inverse():
+    E = np.diag([1.0, 1.0, 0.0])
+    assert np.array_equal(horn.cofactors(E), np.diag([0.0, 0.0, 1.0]))

@@ -1,0 +1,104 @@
+import numpy as np
+import pytest
+from hypothesis import given
+
+import horn
+from conftest import baselines, match, rotations, scales
+
+
+@given(baselines, rotations)
+def test_decompose_round_trips(b, R):
+    sol = horn.decompose(horn.essential(b, R))
+    assert match(sol, b, R) < 1e-12
+    for sb, sR in zip(*sol):
+        assert np.abs(sR @ sR.T - np.eye(3)).max() < 1e-12 and np.linalg.det(sR) > 0
+        assert np.allclose(horn.essential(sb, sR), horn.essential(b, R), atol=1e-13)
+
+
+@given(baselines, rotations, scales)
+def test_decompose_at_extreme_scales(b, R, k):
+    E = horn.essential(b, R) * k
+    sol = horn.decompose(E)
+    assert match(horn.Solutions(sol.b / k, sol.R), b, R) < 1e-12
+
+
+def test_decompose_when_the_determinant_is_exactly_zero():
+    E, b, R = horn.random_essential(11, size=2000)
+    exact = np.linalg.det(E) == 0.0
+    assert exact.sum() > 300  # about a quarter of them
+    sol = horn.decompose(E[exact])
+    for k in range(int(exact.sum())):
+        assert match(horn.Solutions(sol.b[k], sol.R[k]), b[exact][k], R[exact][k]) < 1e-12
+
+
+def test_a_stack_is_exactly_a_loop_and_does_not_mix_members():
+    E, _, _ = horn.random_essential(12, size=(3, 5))
+    E = E * np.logspace(-120, 120, 15).reshape(3, 5, 1, 1)
+    sol = horn.decompose(E)
+    for i in range(3):
+        for j in range(5):
+            one = horn.decompose(E[i, j])
+            assert np.array_equal(sol.b[i, j], one.b) and np.array_equal(sol.R[i, j], one.R)
+
+
+@given(baselines, rotations)
+def test_solutions_order_and_minus_E(b, R):
+    E = horn.essential(b, R)
+    sol = horn.solutions(E)
+    assert sol.b.shape == (4, 3) and sol.R.shape == (4, 3, 3)
+    two = horn.decompose(E)
+    assert np.array_equal(sol.b[:2], two.b) and np.array_equal(sol.R[:2], two.R)
+    assert np.array_equal(sol.b[2], -two.b[0]) and np.array_equal(sol.R[2], two.R[0])
+    assert np.array_equal(sol.b[3], -two.b[1]) and np.array_equal(sol.R[3], two.R[1])
+    for k, sign in enumerate([1, 1, -1, -1]):
+        assert np.allclose(horn.essential(sol.b[k], sol.R[k]), sign * E, atol=1e-13)
+
+
+@given(baselines, rotations)
+def test_the_two_solutions_differ_by_the_half_turn_about_b(b, R):
+    sol = horn.decompose(horn.essential(b, R))
+    F = horn.flip(b)
+    assert np.allclose(sol.R[1], F @ sol.R[0], atol=1e-12) and np.allclose(sol.R[0], F @ sol.R[1], atol=1e-12)
+    assert np.abs(sol.R[0] - sol.R[1]).max() > 0.5  # distinct
+
+
+@pytest.mark.parametrize("name, R", [
+    ("identity", np.eye(3)),
+    ("half-turn about x", horn.rodrigues([1, 0, 0], np.pi)),
+    ("half-turn about a skew axis", horn.rotation_from_quaternion([0.0, 1.0, -2.0, 0.5])),
+    ("half-turn about b", horn.flip([0.3, -0.4, 1.2])),
+])
+@pytest.mark.parametrize("b", [[1.0, 0, 0], [0, -1.0, 0], [0, 0, 3.0], [0.3, -0.4, 1.2]])
+def test_degenerate_but_valid_cases(name, R, b):
+    assert match(horn.decompose(horn.essential(b, R)), np.asarray(b), R) < 1e-12
+
+
+@given(baselines)
+def test_flip_is_a_half_turn_about_b(b):
+    F = horn.flip(b)
+    assert np.allclose(F, F.T) and np.allclose(F @ F, np.eye(3), atol=1e-14)
+    assert np.isclose(np.linalg.det(F), 1) and np.allclose(F @ b, b, atol=1e-15)
+    assert np.allclose(F, horn.rodrigues(b, np.pi), atol=1e-14)
+
+
+@given(baselines, rotations)
+def test_rodrigues_matches_quaternion(axis, R):
+    angle = np.linalg.norm(axis) * 3.0
+    w = axis / np.linalg.norm(axis)
+    q = np.concatenate([[np.cos(angle / 2)], np.sin(angle / 2) * w])
+    assert np.allclose(horn.rodrigues(axis, angle), horn.rotation_from_quaternion(q), atol=1e-14)
+
+
+def test_rodrigues_broadcasts():
+    R = horn.rodrigues([[1, 0, 0], [0, 1, 0]], [[0.1], [0.2], [0.3]])
+    assert R.shape == (3, 2, 3, 3)
+    assert np.allclose(R[2, 1], horn.rodrigues([0, 1, 0], 0.3))
+
+
+def test_random_rotation_is_uniform_enough():
+    R = horn.random_rotation(0, size=20000)
+    # Haar measure: E[trace] = 0 and E[R] = 0.
+    assert abs(np.trace(R, axis1=1, axis2=2).mean()) < 0.05
+    assert np.abs(R.mean(axis=0)).max() < 0.02
+    assert np.allclose(R @ R.transpose(0, 2, 1), np.eye(3), atol=1e-14)
+    assert (np.linalg.det(R) > 0).all()
