@@ -1,0 +1,33 @@
+# make book       strict HTML build of the book into _build/html
+# make test       unit and property tests, docstring examples, and nbval of every notebook
+# make notebooks  re-execute every notebook in place (authors, after editing a chapter)
+# Each target creates .venv and installs the pinned requirements if needed.
+
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: install test book notebooks clean
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+install: $(STAMP)
+
+test: $(STAMP)
+	$(PY) -m pytest tests horn --doctest-modules
+	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
+
+book: $(STAMP)
+	rm -rf _build/html
+	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
+
+notebooks: $(STAMP)
+	$(PY) tools/execute_notebooks.py
+
+clean:
+	rm -rf _build $(VENV)

@@ -1,0 +1,36 @@
+# Jupyter Book 1.x configuration.  The notebooks are committed executed; nbval checks them.
+title: "Baseline and Orientation from the Essential Matrix"
+author: The horn authors
+copyright: "2026"
+only_build_toc_files: true
+exclude_patterns: [".venv", "_build", "tests", "horn", "tools", "benchmarks", "README.md", "**.ipynb_checkpoints"]
+
+execute:
+  execute_notebooks: "off"
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - dollarmath
+
+bibtex_bibfiles:
+  - references.bib
+
+html:
+  use_repository_button: false
+  use_issues_button: false
+
+sphinx:
+  extra_extensions:
+    - sphinx_proof
+    - sphinx_exercise
+  config:
+    nitpicky: true
+    myst_footnote_transition: false
+    numfig: true
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    # footcite references are resolved by the footbibliography at the end of each chapter,
+    # after the markdown parser has already looked for their definitions.
+    suppress_warnings: ["myst.footnote"]

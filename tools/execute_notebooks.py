@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Re-execute the book's notebooks in place, top to bottom, in a fresh ``python3`` kernel each.
+
+Usage: python tools/execute_notebooks.py [NOTEBOOK ...]     (default: every book/*.ipynb)
+
+Run from the top of the repository (``make notebooks`` does).  Each notebook runs with
+its own folder as the working directory, no timing metadata is recorded, and a
+notebook whose cell raises stops the run, so what is committed is what nbval checks.
+"""
+import os
+import sys
+from pathlib import Path
+
+import nbformat
+from nbclient import NotebookClient
+
+
+def execute(path):
+    nb = nbformat.read(path, as_version=4)
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
+    client = NotebookClient(nb, kernel_name="python3", timeout=900, record_timing=False,
+                            resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
+    for cell in nb.cells:
+        cell.metadata.pop("execution", None)
+    nbformat.write(nb, path)
+
+
+def main(argv):
+    os.environ.setdefault("PYTHONHASHSEED", "0")
+    paths = [Path(p) for p in argv] or sorted(Path("book").glob("*.ipynb"))
+    for path in paths:
+        print(f"executing {path}", flush=True)
+        execute(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
