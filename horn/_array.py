@@ -109,14 +109,6 @@ def det(A):
     return dot(A[..., :, 0], cross(A[..., :, 1], A[..., :, 2]))
 
 
-def frobenius(A):
-    """Frobenius norm of stacks of 3x3 matrices, without overflow or underflow."""
-    s = max_abs(A, (-2, -1))
-    safe = np.where(s > 0, s, 1.0)
-    An = A / safe
-    return s[..., 0, 0] * np.sqrt(trace(matmul(An, transpose(An))))
-
-
 def require_rotation(R, name="R", tol=DEFAULT_TOL):
     """Raise unless every member of ``R`` is orthonormal with determinant +1 within ``tol``."""
     err = np.abs(matmul(R, transpose(R)) - np.eye(3)).max(axis=(-2, -1))

@@ -12,18 +12,16 @@ element.
 """
 import numpy as np
 
-from ._array import DEFAULT_TOL, as_matrices, matmul, max_abs, require_nonzero, trace, transpose
-from .constraints import require_essential
+from ._array import DEFAULT_TOL, matmul, trace, transpose
+from .constraints import normalized, require_essential
 
 
 def _prepare(E, tol, check):
     """Validated E, its largest entry s (..., 1, 1) and E / s."""
-    E = as_matrices(E)
-    require_nonzero(E, "E", "the zero matrix has no baseline and no rotation")
+    E, s, En = normalized(E)
     if check:
-        require_essential(E, tol)
-    s = max_abs(E, (-2, -1))
-    return E, s, E / s
+        require_essential(En, tol)
+    return E, s, En
 
 
 def _outer_of(En):

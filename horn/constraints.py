@@ -9,8 +9,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._array import (DEFAULT_TOL, _where, as_matrices, det, frobenius, matmul, max_abs,
-                     require_nonzero, trace, transpose)
+from ._array import DEFAULT_TOL, _where, as_matrices, det, matmul, max_abs, trace, transpose
 
 
 class Residual(NamedTuple):
@@ -22,10 +21,23 @@ class Residual(NamedTuple):
     """``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``."""
 
 
-def _normalized(E):
-    """E divided by its largest absolute entry (zero members left as they are)."""
+def _residual_of(En):
+    """The residuals of a matrix already divided by its largest entry (so no product overflows)."""
+    EEt = matmul(En, transpose(En))
+    tr = trace(EEt)
+    f3 = tr * np.sqrt(tr)  # |E|_F^3
+    cubic = 2.0 * matmul(EEt, En) - tr[..., None, None] * En
+    return Residual(det=np.abs(det(En)) / f3, cubic=np.sqrt((cubic * cubic).sum(axis=(-2, -1))) / f3)
+
+
+def normalized(E):
+    """Validated ``E``, its largest absolute entry ``s`` (..., 1, 1) and ``E / s``; rejects zero matrices."""
+    E = as_matrices(E)
     s = max_abs(E, (-2, -1))
-    return E / np.where(s > 0, s, 1.0)
+    zero = s[..., 0, 0] == 0
+    if zero.any():
+        raise ValueError(f"E is the zero matrix{_where(zero)}: the zero matrix has no baseline and no rotation")
+    return E, s, E / s
 
 
 def essential_residual(E):
@@ -55,16 +67,10 @@ def essential_residual(E):
     >>> E = essential([1.0, 2.0, 2.0], rodrigues([0, 0, 1], 0.3))
     >>> bool(essential_residual(E).cubic < 1e-15)
     True
-    >>> essential_residual(np.eye(3))  # a rotation is far from essential
-    Residual(det=np.float64(0.1924500897298753), cubic=np.float64(0.33333333333333337))
+    >>> [round(float(x), 6) for x in essential_residual(np.eye(3))]  # a rotation is far from essential
+    [0.19245, 0.333333]
     """
-    E = as_matrices(E)
-    require_nonzero(E, "E", "the zero matrix has no baseline and no rotation")
-    En = _normalized(E)
-    f = frobenius(En)
-    EEt = matmul(En, transpose(En))
-    cubic = 2.0 * matmul(EEt, En) - trace(EEt)[..., None, None] * En
-    return Residual(det=np.abs(det(En)) / f**3, cubic=frobenius(cubic) / f**3)
+    return _residual_of(normalized(E)[2])
 
 
 def is_essential(E, tol=DEFAULT_TOL):
@@ -91,9 +97,9 @@ def is_essential(E, tol=DEFAULT_TOL):
     return (res.det <= tol) & (res.cubic <= tol)
 
 
-def require_essential(E, tol=DEFAULT_TOL):
-    """Raise ValueError unless every member of ``E`` is essential within ``tol``."""
-    res = essential_residual(E)
+def require_essential(En, tol=DEFAULT_TOL):
+    """Raise ValueError unless every member of ``En`` (from :func:`normalized`) is essential within ``tol``."""
+    res = _residual_of(En)
     worst = np.maximum(res.det, res.cubic)
     bad = ~(worst <= tol)
     if bad.any():
