@@ -14,6 +14,7 @@ module             chapter                                      equations
 ``solutions``      The relationship between the solutions       25-29
 ``positive``       How many solutions (positive solutions)      1, 2.5
 ``svd``            Horn and the SVD method
+``noisy``          When E is not essential (eight-point method)
 ``scene``          Random poses and synthetic scenes
 ``symbolic``       Symbolic helpers for proofs (needs sympy)
 =================  ===========================================  ==========
@@ -27,6 +28,7 @@ from .columns import column_crosses
 from .constraints import Residual, essential_residual, is_essential
 from .coplanarity import coplanarity, essential, skew, unskew
 from .notation import from_opencv, swap_cameras, to_opencv
+from .noisy import eight_point
 from .orientation import cofactors, rotation
 from .positive import Depths, count_positive, depths, is_positive, positive_solution
 from .scene import Pose, Scene, random_essential, random_rotation, rotation_from_quaternion, synthetic_scene
@@ -43,7 +45,7 @@ __all__ = [
     "cofactors", "rotation",
     "decompose", "solutions", "flip", "rodrigues", "Solutions",
     "depths", "is_positive", "count_positive", "positive_solution", "Depths",
-    "svd_decompose",
+    "svd_decompose", "eight_point",
     "to_opencv", "from_opencv", "swap_cameras",
     "random_rotation", "random_essential", "synthetic_scene", "rotation_from_quaternion", "Pose", "Scene",
 ]
