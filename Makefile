@@ -20,7 +20,7 @@ install: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest tests horn --doctest-modules
-	$(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
+	PYTHONHASHSEED=0 $(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
 
 book: $(STAMP)
 	rm -rf _build/html

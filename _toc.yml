@@ -6,6 +6,14 @@ parts:
     chapters:
       - file: book/notation
       - file: book/worked-example
+  - caption: The essential matrix
+    chapters:
+      - file: book/coplanarity
+      - file: book/essential-matrix
+  - caption: Recovering the baseline
+    chapters:
+      - file: book/baseline
+      - file: book/baseline-columns
   - caption: Back matter
     chapters:
       - file: book/references

@@ -9,7 +9,7 @@ symbols (:func:`is_zero`); no floating-point number may take part.
 """
 import sympy as sp
 
-__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "general_pose", "is_zero", "equal"]
+__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "general_pose", "is_zero", "reduced", "equal"]
 
 
 def vector(name, n=3):
@@ -72,10 +72,10 @@ def general_pose():
 def is_zero(expr):
     """Whether a symbolic scalar or matrix is identically zero, decided exactly.
 
-    Each entry is expanded and, if that does not already give 0, brought to a
-    single reduced fraction with ``cancel``; the result is zero exactly when
-    the numerator polynomial is.  Raises ValueError if a floating-point number
-    appears, since a proof must not depend on rounding.
+    Each entry is brought over a common denominator (``together``) and its
+    numerator expanded: the entry is zero exactly when that polynomial has no
+    terms.  No heuristic simplification takes part.  Raises ValueError if a
+    floating-point number appears, since a proof must not depend on rounding.
 
     >>> b = vector("b")
     >>> is_zero(skew(b) * b)
@@ -87,10 +87,21 @@ def is_zero(expr):
     for e in entries:
         if e.has(sp.Float):
             raise ValueError(f"a floating-point number takes part in {e}; proofs must be exact")
-        e = sp.expand(e)
-        if e != 0 and sp.cancel(e) != 0:
+        if sp.expand(sp.numer(sp.together(e))) != 0:
             return False
     return True
+
+
+def reduced(expr):
+    """Each entry as one reduced fraction (``cancel``): an exact normal form that keeps later steps small.
+
+    >>> b, q, R = general_pose()
+    >>> reduced((skew(b) * R) * (skew(b) * R).T)[0, 0]
+    b2**2 + b3**2
+    """
+    if isinstance(expr, sp.MatrixBase):
+        return expr.applyfunc(sp.cancel)
+    return sp.cancel(expr)
 
 
 def equal(lhs, rhs):
