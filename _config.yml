@@ -28,6 +28,7 @@ sphinx:
   config:
     nitpicky: true
     myst_footnote_transition: false
+    nb_render_markdown_format: myst      # the proof ledger is a table computed in a cell
     numfig: true
     bibtex_reference_style: author_year
     bibtex_default_style: plain

@@ -14,6 +14,13 @@ parts:
     chapters:
       - file: book/baseline
       - file: book/baseline-columns
+  - caption: Recovering the orientation
+    chapters:
+      - file: book/orientation
+      - file: book/solutions
+      - file: book/how-many-solutions
   - caption: Back matter
     chapters:
+      - file: book/errata
+      - file: book/proof-ledger
       - file: book/references

@@ -9,7 +9,7 @@ symbols (:func:`is_zero`); no floating-point number may take part.
 """
 import sympy as sp
 
-__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "general_pose", "is_zero", "reduced", "equal"]
+__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "general_pose", "is_zero", "reduced", "equal"]
 
 
 def vector(name, n=3):
@@ -56,6 +56,19 @@ def rotation(q):
     True
     """
     return quaternion_matrix(q) / sum(c**2 for c in q)
+
+
+def det(M):
+    """The determinant of a 3x3 symbolic matrix as the triple product of its columns.
+
+    Exact like ``Matrix.det()``, and much faster on large rational entries, because it forms
+    no intermediate quotients.
+
+    >>> is_zero(det(skew(vector("b"))))
+    True
+    """
+    c1, c2, c3 = (M[:, i] for i in range(3))
+    return c1.dot(c2.cross(c3))
 
 
 def general_pose():

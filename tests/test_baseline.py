@@ -54,3 +54,11 @@ def test_columns_method_on_rank_one_matrix_says_so():
 def test_unknown_method():
     with pytest.raises(ValueError, match="method must be"):
         horn.baseline(horn.random_essential(0).E, method="svd")
+
+
+@given(baselines, rotations)
+def test_column_crosses_are_eqs_15_and_16(b, R):
+    C = horn.column_crosses(horn.essential(b, R))
+    assert np.allclose(C, np.outer(R.T @ b, b), atol=1e-14)
+    E = horn.essential(b, R)
+    assert np.allclose(C[2], np.cross(E[:, 0], E[:, 1]))
