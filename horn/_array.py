@@ -20,10 +20,11 @@ def _where(mask):
     return f" (first at stack index {first})"
 
 
-def as_real(x, name, trailing):
+def as_real(x, name, trailing, check_finite=True):
     """Return ``x`` as a float64 array whose shape ends in ``trailing``.
 
-    Raises ValueError for anything that is not a finite real array of that shape.
+    Raises ValueError for anything that is not a finite real array of that shape
+    (``check_finite=False``: a caller that checks finiteness itself, more cheaply).
     """
     try:
         a = np.asarray(x)
@@ -35,6 +36,8 @@ def as_real(x, name, trailing):
     want = "(..., " + ", ".join(str(n) for n in trailing) + ")"
     if a.ndim < len(trailing) or a.shape[a.ndim - len(trailing):] != tuple(trailing):
         raise ValueError(f"{name} must have shape {want}, got {a.shape}")
+    if not check_finite:
+        return a
     axes = tuple(range(-len(trailing), 0))
     bad = ~np.isfinite(a).all(axis=axes)
     if bad.any():
@@ -42,9 +45,9 @@ def as_real(x, name, trailing):
     return a
 
 
-def as_matrices(E, name="E"):
+def as_matrices(E, name="E", check_finite=True):
     """A finite real (..., 3, 3) float64 array."""
-    return as_real(E, name, (3, 3))
+    return as_real(E, name, (3, 3), check_finite)
 
 
 def as_vectors(v, name):

@@ -9,7 +9,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._array import DEFAULT_TOL, _where, as_matrices, det, matmul, max_abs, trace, transpose
+from . import _kernel
+from ._array import DEFAULT_TOL, _where, as_matrices, max_abs
 
 
 class Residual(NamedTuple):
@@ -21,23 +22,32 @@ class Residual(NamedTuple):
     """``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``."""
 
 
-def _residual_of(En):
-    """The residuals of a matrix already divided by its largest entry (so no product overflows)."""
-    EEt = matmul(En, transpose(En))
-    tr = trace(EEt)
-    f3 = tr * np.sqrt(tr)  # |E|_F^3
-    cubic = 2.0 * matmul(EEt, En) - tr[..., None, None] * En
-    return Residual(det=np.abs(det(En)) / f3, cubic=np.sqrt((cubic * cubic).sum(axis=(-2, -1))) / f3)
-
-
 def normalized(E):
     """Validated ``E``, its largest absolute entry ``s`` (..., 1, 1) and ``E / s``; rejects zero matrices."""
     E = as_matrices(E)
     s = max_abs(E, (-2, -1))
-    zero = s[..., 0, 0] == 0
+    require_some_entry(s[..., 0, 0])
+    return E, s, E / s
+
+
+def require_some_entry(s):
+    """Raise for members whose largest absolute entry ``s`` is zero."""
+    zero = s == 0
     if zero.any():
         raise ValueError(f"E is the zero matrix{_where(zero)}: the zero matrix has no baseline and no rotation")
-    return E, s, E / s
+
+
+def require_finite_nonzero(s):
+    """Raise for members whose largest absolute entry ``s`` is NaN, infinite or zero."""
+    bad = ~np.isfinite(s)
+    if bad.any():
+        raise ValueError(f"E contains NaN or infinite entries{_where(bad)}")
+    require_some_entry(s)
+
+
+def _residuals(x, lead, g=None):
+    res = _kernel.residuals(x, g)
+    return Residual(det=res[0].reshape(lead), cubic=res[1].reshape(lead))
 
 
 def essential_residual(E):
@@ -70,7 +80,9 @@ def essential_residual(E):
     >>> [round(float(x), 6) for x in essential_residual(np.eye(3))]  # a rotation is far from essential
     [0.19245, 0.333333]
     """
-    return _residual_of(normalized(E)[2])
+    x, s, lead = _kernel.scaled_rows(as_matrices(E))
+    require_some_entry(s.reshape(lead))
+    return _residuals(x, lead)
 
 
 def is_essential(E, tol=DEFAULT_TOL):
@@ -99,7 +111,13 @@ def is_essential(E, tol=DEFAULT_TOL):
 
 def require_essential(En, tol=DEFAULT_TOL):
     """Raise ValueError unless every member of ``En`` (from :func:`normalized`) is essential within ``tol``."""
-    res = _residual_of(En)
+    x, lead = _kernel.to_rows(En)
+    require_essential_rows(x, lead, tol)
+
+
+def require_essential_rows(x, lead, tol, g=None):
+    """:func:`require_essential` on the scaled rows of :mod:`horn._kernel` (``g``: their Gram entries)."""
+    res = _residuals(x, lead, g)
     worst = np.maximum(res.det, res.cubic)
     bad = ~(worst <= tol)
     if bad.any():

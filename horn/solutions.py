@@ -12,9 +12,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._array import DEFAULT_TOL, as_vectors, dot, matmul, max_abs, outer, require_nonzero, transpose
-from .baseline import _prepare, _rows
-from .columns import _crosses
+from . import _kernel
+from ._array import DEFAULT_TOL, as_matrices, as_vectors, dot, max_abs, outer, require_nonzero
+from .constraints import require_essential_rows, require_finite_nonzero
 from .coplanarity import _skew
 
 
@@ -67,14 +67,17 @@ def decompose(E, tol=DEFAULT_TOL, check=True):
     >>> np.allclose(sol.R[0], flip(b) @ R)
     True
     """
-    _, s, En = _prepare(E, tol, check)
-    bn = _rows(En)
-    C = transpose(_crosses(En))
-    BE = matmul(_skew(bn), En)
-    bb = dot(bn, bn)[..., None, None]
-    b = s[..., 0] * bn
-    return Solutions(b=np.stack([b, -b], axis=-2),
-                     R=np.stack([(C - BE) / bb, (C + BE) / bb], axis=-3))
+    x, s, lead = _kernel.scaled_rows(as_matrices(E, check_finite=False))
+    require_finite_nonzero(s.reshape(lead))
+    g = _kernel.gram(x)
+    if check:
+        require_essential_rows(x, lead, tol, g)
+    bn, Rp, Rm = _kernel.decompose(x, g)
+    bs = [c * s for c in bn]
+    # Stacked row-wise (contiguous writes) and returned as a transposed view, without a copy.
+    b = np.stack(bs + [-c for c in bs]).T.reshape(lead + (2, 3))
+    R = np.stack(Rp + Rm).T.reshape(lead + (2, 3, 3))
+    return Solutions(b=b, R=R)
 
 
 def solutions(E, tol=DEFAULT_TOL, check=True):

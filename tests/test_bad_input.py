@@ -91,3 +91,11 @@ def test_rodrigues_angle():
 def test_scene_needs_overlapping_views():
     with pytest.raises(ValueError, match="too few points"):
         horn.synthetic_scene(0, 10, b=[0, 0, 1], R=horn.rodrigues([0, 1, 0], np.pi))
+
+
+def test_inputs_are_never_modified():
+    E, b, R = horn.random_essential(3, size=4)
+    for M in (E, E[0], E[:1]):
+        before = M.copy()
+        horn.decompose(M), horn.solutions(M), horn.baseline(M), horn.essential_residual(M)
+        assert np.array_equal(M, before)
