@@ -28,7 +28,7 @@ from .columns import column_crosses
 from .constraints import Residual, essential_residual, is_essential
 from .coplanarity import coplanarity, essential, skew, unskew
 from .notation import from_opencv, swap_cameras, to_opencv
-from .noisy import eight_point
+from .noisy import eight_point, nearest_essential, nearest_rotation, relative_pose
 from .orientation import cofactors, rotation
 from .positive import Depths, count_positive, depths, is_positive, positive_solution
 from .scene import Pose, Scene, random_essential, random_rotation, rotation_from_quaternion, synthetic_scene
@@ -45,7 +45,7 @@ __all__ = [
     "cofactors", "rotation",
     "decompose", "solutions", "flip", "rodrigues", "Solutions",
     "depths", "is_positive", "count_positive", "positive_solution", "Depths",
-    "svd_decompose", "eight_point",
+    "svd_decompose", "eight_point", "nearest_essential", "nearest_rotation", "relative_pose",
     "to_opencv", "from_opencv", "swap_cameras",
     "random_rotation", "random_essential", "synthetic_scene", "rotation_from_quaternion", "Pose", "Scene",
 ]

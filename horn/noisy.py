@@ -7,7 +7,8 @@ not decomposable (section 1 of the paper).
 """
 import numpy as np
 
-from ._array import _where, as_vectors, max_abs
+from ._array import _where, as_matrices, as_vectors, max_abs
+from .constraints import normalized
 
 
 def eight_point(l, r):
@@ -63,3 +64,115 @@ def eight_point(l, r):
         A = np.concatenate([A, np.zeros(A.shape[:-2] + (9 - A.shape[-2], 9))], axis=-2)
     _, _, Vt = np.linalg.svd(A, full_matrices=False)
     return np.sqrt(2.0) * Vt[..., -1, :].reshape(l.shape[:-2] + (3, 3))
+
+
+def nearest_essential(E):
+    """The essential matrix nearest to ``E`` in the Frobenius norm.
+
+    With ``E = U diag(s1, s2, s3) V^T`` (``s1 >= s2 >= s3``) it is
+    ``U diag(s, s, 0) V^T`` with ``s = (s1 + s2) / 2``.  This is a remedy for a
+    matrix fitted without the constraints (the paper, section 1, asks for "an
+    essential matrix as close as possible in the least-squares sense"); it uses
+    an SVD, which the decomposition itself does not need.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+        Not the zero matrix.
+
+    Returns
+    -------
+    E_star : ndarray, shape (..., 3, 3)
+        Essential to rounding, ``|E_star|_F = sqrt(2) s``.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, or the zero matrix.
+
+    Examples
+    --------
+    >>> M = np.diag([1.0, 0.8, 0.1])
+    >>> nearest_essential(M).round(12)
+    array([[0.9, 0. , 0. ],
+           [0. , 0.9, 0. ],
+           [0. , 0. , 0. ]])
+    """
+    _, s, En = normalized(E)
+    U, S, Vt = np.linalg.svd(En)
+    mean = 0.5 * (S[..., 0] + S[..., 1])
+    D = np.stack([mean, mean, np.zeros_like(mean)], axis=-1)
+    return s * ((U * D[..., None, :]) @ Vt)
+
+
+def nearest_rotation(M):
+    """The rotation nearest to ``M`` in the Frobenius norm (the orthonormal polar factor, det +1).
+
+    With ``M = U S V^T`` it is ``U diag(1, 1, det(U V^T)) V^T``.  Use it on the
+    rotation that eq 24 returns for a matrix that is only nearly essential.
+
+    Parameters
+    ----------
+    M : array_like, shape (..., 3, 3)
+        Not the zero matrix.
+
+    Returns
+    -------
+    R : ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> R = rodrigues([1, 2, 3], 0.5)
+    >>> np.allclose(nearest_rotation(R + 1e-3 * np.eye(3)), R, atol=1e-3)
+    True
+    >>> nearest_rotation(np.diag([2.0, 1.0, -0.5]))  # not diag(1, 1, -1): that is a reflection
+    array([[1., 0., 0.],
+           [0., 1., 0.],
+           [0., 0., 1.]])
+    """
+    M = as_matrices(M, "M")
+    s = max_abs(M, (-2, -1))
+    zero = s[..., 0, 0] == 0
+    if zero.any():
+        raise ValueError(f"M is the zero matrix{_where(zero)}: no rotation is nearest to it")
+    U, _, Vt = np.linalg.svd(M / s)
+    d = np.sign(np.linalg.det(U @ Vt))
+    d = np.where(d == 0, 1.0, d)
+    U = U * np.stack([np.ones_like(d), np.ones_like(d), d], axis=-1)[..., None, :]
+    return U @ Vt
+
+
+def relative_pose(l, r, strict=False):
+    """From ray pairs to the positive baseline and rotation, through the essential matrix.
+
+    The two-step pipeline: the linear eight-point estimate (:func:`eight_point`),
+    projected onto the essential matrices (:func:`nearest_essential`), then
+    Horn's decomposition and the choice of the positive solution
+    (:func:`horn.positive_solution`).  The paper's own advice is a least-squares
+    fit on the rays instead; this is the usual practice it comments on.
+
+    Parameters
+    ----------
+    l, r : array_like, shape (..., n, 3)
+        ``n >= 8`` corresponding rays: left in left coordinates, right in right ones.
+    strict : bool
+        Passed to :func:`horn.positive_solution`; the default takes the solution
+        with the most ray pairs in front of both cameras, as noisy data needs.
+
+    Returns
+    -------
+    b : ndarray, shape (..., 3)
+        Unit baseline (the scale is not observable from rays).
+    R : ndarray, shape (..., 3, 3)
+
+    Examples
+    --------
+    >>> s = synthetic_scene(3, 30)
+    >>> b, R = relative_pose(s.l, s.r)
+    >>> np.allclose(b, s.b / np.linalg.norm(s.b)) and np.allclose(R, s.R)
+    True
+    """
+    from .positive import positive_solution
+    E = nearest_essential(eight_point(l, r))
+    b, R = positive_solution(E, l, r, strict=strict)
+    return b / np.sqrt((b * b).sum(-1, keepdims=True)), R
