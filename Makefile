@@ -1,6 +1,7 @@
 # make book       strict HTML build of the book into _build/html
 # make test       unit and property tests, docstring examples, and nbval of every notebook
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
+# make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
 
 PYTHON ?= python3
@@ -8,7 +9,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test book notebooks clean
+.PHONY: install test book notebooks bench clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -28,6 +29,9 @@ book: $(STAMP)
 
 notebooks: $(STAMP)
 	$(PY) tools/execute_notebooks.py
+
+bench: $(STAMP)
+	$(PY) benchmarks/bench.py
 
 clean:
 	rm -rf _build $(VENV)

@@ -19,6 +19,10 @@ parts:
       - file: book/orientation
       - file: book/solutions
       - file: book/how-many-solutions
+  - caption: Beyond the paper
+    chapters:
+      - file: book/svd-method
+      - file: book/noisy-essential
   - caption: Back matter
     chapters:
       - file: book/errata
