@@ -1,6 +1,7 @@
 # make book       strict HTML build of the book into _build/html
 # make test       unit and property tests, docstring examples, and nbval of every notebook
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
+# make student    the course edition, every solution hidden, into _build/student/_build/html
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
 
@@ -9,7 +10,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test book notebooks bench clean
+.PHONY: install test book student notebooks bench clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -26,6 +27,12 @@ test: $(STAMP)
 book: $(STAMP)
 	rm -rf _build/html
 	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
+
+student: $(STAMP)
+	rm -rf _build/student
+	mkdir -p _build/student
+	$(PY) tools/student_config.py _build/student/_config.yml
+	$(VENV)/bin/jupyter-book build . --config _build/student/_config.yml --path-output _build/student --builder html -W -n --keep-going
 
 notebooks: $(STAMP)
 	$(PY) tools/execute_notebooks.py

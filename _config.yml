@@ -17,14 +17,28 @@ parse:
 bibtex_bibfiles:
   - references.bib
 
+# The one place that names the repository: launch buttons (Binder, Colab), the repository
+# button and the download buttons of every page are built from it.
+repository:
+  url: https://github.com/horn-book/horn
+  path_to_book: .
+  branch: main
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+
 html:
-  use_repository_button: false
+  use_repository_button: true
   use_issues_button: false
+  use_download_button: true
 
 sphinx:
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
+    - sphinx-mathjax-offline     # MathJax served from the book itself: it works with no internet
   config:
     nitpicky: true
     myst_footnote_transition: false
