@@ -2,6 +2,7 @@
 # make test       unit and property tests, docstring examples, and nbval of every notebook
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
 # make student    the course edition, every solution hidden, into _build/student/_build/html
+# make assignments  one assignment notebook per chapter into _build/assignments (reference copies in solutions/)
 # make browser    open every page of the built book in headless Chromium (after make book)
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
@@ -11,7 +12,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test book student browser notebooks bench clean
+.PHONY: install test book student assignments browser notebooks bench clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -31,9 +32,11 @@ book: $(STAMP)
 
 student: $(STAMP)
 	rm -rf _build/student
-	mkdir -p _build/student
-	$(PY) tools/student_config.py _build/student/_config.yml
-	$(VENV)/bin/jupyter-book build . --config _build/student/_config.yml --path-output _build/student --builder html -W -n --keep-going
+	$(PY) tools/course.py student _build/student/src
+	$(VENV)/bin/jupyter-book build _build/student/src --path-output _build/student --builder html -W -n --keep-going
+
+assignments: $(STAMP)
+	$(PY) tools/course.py assignments _build/assignments
 
 browser: $(STAMP)
 	$(PY) -m pytest browser

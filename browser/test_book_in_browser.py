@@ -7,7 +7,6 @@ _build/screenshots/ for review.
 """
 import functools
 import http.server
-import os
 import re
 import shutil
 import subprocess

@@ -1,6 +1,5 @@
 """The book's table of contents, its notebooks and their hygiene agree."""
 import json
-import sys
 import re
 from pathlib import Path
 
@@ -55,19 +54,6 @@ def test_every_cited_key_is_in_the_bibliography():
             for cited in re.findall(r"\{(?:foot)?cite(?::\w+)?\}`([^`]+)`", "".join(cell["source"])):
                 for key in cited.split(","):
                     assert key.strip() in keys, f"{path.name} cites unknown {key}"
-
-
-def test_course_edition_differs_only_in_title_and_hidden_solutions():
-    sys.path.insert(0, str(ROOT / "tools"))
-    from student_config import student
-    base = yaml.safe_load((ROOT / "_config.yml").read_text())
-    course = student(base)
-    assert course["sphinx"]["config"]["hide_solutions"] is True
-    assert course["title"].startswith(base["title"])
-    course["title"] = base["title"]
-    del course["sphinx"]["config"]["hide_solutions"]
-    assert course == base
-    assert "hide_solutions" not in base["sphinx"]["config"]
 
 
 def test_online_book_settings():
