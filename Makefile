@@ -23,7 +23,7 @@ $(STAMP): requirements.txt pyproject.toml
 install: $(STAMP)
 
 test: $(STAMP)
-	$(PY) -m pytest tests horn --doctest-modules
+	PYTHONHASHSEED=0 $(PY) -m pytest tests horn --doctest-modules
 	PYTHONHASHSEED=0 $(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
 
 book: $(STAMP)
