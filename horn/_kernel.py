@@ -67,11 +67,8 @@ def residuals(x, g=None):
     return np.abs(det) / f3, np.sqrt(sq) / f3
 
 
-def decompose(x, g=None):
-    """Eq 12 with the largest-diagonal rule, the sign rule, then eqs 24 and 25.
-
-    Returns ``b`` as three rows and ``R_+``, ``R_-`` as nine rows each (for E / s).
-    """
+def baseline(x, g=None):
+    """Eq 12 with the largest-diagonal rule of eq 13 and the sign rule: ``b`` (for E / s) as three rows."""
     m00, m11, m22, m01, m02, m12 = _gram(x) if g is None else g
     half = 0.5 * (m00 + m11 + m22)
     d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of b b^T
@@ -85,7 +82,15 @@ def decompose(x, g=None):
     a0, a1, a2 = np.abs(b[0]), np.abs(b[1]), np.abs(b[2])      # the sign rule: largest component positive
     lead = np.where((a0 >= a1) & (a0 >= a2), b[0], np.where(a1 >= a2, b[1], b[2]))
     flip = np.where(lead < 0, -1.0, 1.0)
-    b = (b[0] * flip, b[1] * flip, b[2] * flip)
+    return b[0] * flip, b[1] * flip, b[2] * flip
+
+
+def decompose(x, g=None):
+    """:func:`baseline`, then eqs 24 and 25.
+
+    Returns ``b`` as three rows and ``R_+``, ``R_-`` as nine rows each (for E / s).
+    """
+    b = baseline(x, g)
     inv_bb = 1.0 / (b[0] * b[0] + b[1] * b[1] + b[2] * b[2])
     cols = [(x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])]
     cof = [_cross(cols[1], cols[2]), _cross(cols[2], cols[0]), _cross(cols[0], cols[1])]   # columns of C

@@ -12,6 +12,7 @@ element.
 """
 import numpy as np
 
+from . import _kernel
 from ._array import DEFAULT_TOL, matmul, trace, transpose
 from .constraints import normalized, require_essential
 
@@ -38,15 +39,6 @@ def canonical_sign(b):
     k = np.argmax(np.abs(b), axis=-1)[..., None]
     lead = np.take_along_axis(b, k, axis=-1)
     return np.where(lead < 0, -b, b)
-
-
-def _rows(En):
-    """Eq 13 rule on E / s: the row of b b^T with the largest diagonal element."""
-    M = _outer_of(En)
-    d = np.stack([M[..., 0, 0], M[..., 1, 1], M[..., 2, 2]], -1)
-    i = np.argmax(d, axis=-1)[..., None]
-    row = np.take_along_axis(M, i[..., None], axis=-2)[..., 0, :]
-    return canonical_sign(row / np.sqrt(np.take_along_axis(d, i, axis=-1)))
 
 
 def baseline_outer(E, tol=DEFAULT_TOL, check=True):
@@ -120,6 +112,7 @@ def baseline(E, method="rows", tol=DEFAULT_TOL, check=True):
         raise ValueError(f"method must be 'rows' or 'columns', got {method!r}")
     _, s, En = _prepare(E, tol, check)
     if method == "rows":
-        return s[..., 0] * _rows(En)
+        x, lead = _kernel.to_rows(En)
+        return np.stack(_kernel.baseline(x), axis=-1).reshape(lead + (3,)) * s[..., 0]
     from .columns import _columns
     return s[..., 0] * _columns(En)
