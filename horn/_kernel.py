@@ -5,8 +5,35 @@ A stack of ``N`` matrices is held as nine contiguous arrays ``x[k]`` of length `
 elementwise arithmetic.  That is much faster than small-matrix products on an ``(N, 3, 3)``
 array, and each member is still computed by exactly the operations it would get on its own.
 The arrays must already be divided by each member's largest absolute entry.
+
+The same functions also run on nine Python floats (``ops=SCALAR``), which is what a single
+matrix takes: the operations, and so the rounding, are exactly those of the batched path, at a
+fraction of numpy's per-call overhead.
 """
+import math
+
 import numpy as np
+
+
+class _Vector:
+    where = staticmethod(np.where)
+    both = staticmethod(np.logical_and)
+    negate = staticmethod(np.logical_not)
+    sqrt = staticmethod(np.sqrt)
+    abs = staticmethod(np.abs)
+    zero = staticmethod(np.zeros_like)
+
+
+class _Scalar:
+    where = staticmethod(lambda c, a, b: a if c else b)
+    both = staticmethod(lambda a, b: a and b)
+    negate = staticmethod(lambda a: not a)
+    sqrt = staticmethod(math.sqrt)
+    abs = staticmethod(abs)
+    zero = staticmethod(lambda like: 0.0)
+
+
+VECTOR, SCALAR = _Vector, _Scalar
 
 
 def to_rows(E):
@@ -45,16 +72,16 @@ def gram(x):
     return _gram(x)
 
 
-def residuals(x, g=None):
+def residuals(x, g=None, ops=VECTOR):
     """Scale-free residuals ``|det E| / |E|^3`` and ``|2 E E^T E - Tr(E E^T) E| / |E|^3``."""
     m00, m11, m22, m01, m02, m12 = _gram(x) if g is None else g
     tr = m00 + m11 + m22
-    f3 = tr * np.sqrt(tr)
+    f3 = tr * ops.sqrt(tr)
     c1, c2, c3 = (x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])
     k1 = _cross(c2, c3)
     det = c1[0] * k1[0] + c1[1] * k1[1] + c1[2] * k1[2]
     M = ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22))
-    sq = np.zeros_like(tr)
+    sq = ops.zero(tr)
     for i in range(3):
         for j in range(3):
             v = M[i][0] * x[j]
@@ -64,33 +91,34 @@ def residuals(x, g=None):
             v -= tr * x[3 * i + j]
             v *= v
             sq += v
-    return np.abs(det) / f3, np.sqrt(sq) / f3
+    return ops.abs(det) / f3, ops.sqrt(sq) / f3
 
 
-def baseline(x, g=None):
+def baseline(x, g=None, ops=VECTOR):
     """Eq 12 with the largest-diagonal rule of eq 13 and the sign rule: ``b`` (for E / s) as three rows."""
+    where = ops.where
     m00, m11, m22, m01, m02, m12 = _gram(x) if g is None else g
     half = 0.5 * (m00 + m11 + m22)
     d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of b b^T
-    pick0 = (d0 >= d1) & (d0 >= d2)                           # argmax, ties to the lower index
-    pick1 = ~pick0 & (d1 >= d2)
-    row = (np.where(pick0, d0, np.where(pick1, -m01, -m02)),
-           np.where(pick0, -m01, np.where(pick1, d1, -m12)),
-           np.where(pick0, -m02, np.where(pick1, -m12, d2)))
-    root = np.sqrt(np.where(pick0, d0, np.where(pick1, d1, d2)))
+    pick0 = ops.both(d0 >= d1, d0 >= d2)                      # argmax, ties to the lower index
+    pick1 = ops.both(ops.negate(pick0), d1 >= d2)
+    row = (where(pick0, d0, where(pick1, -m01, -m02)),
+           where(pick0, -m01, where(pick1, d1, -m12)),
+           where(pick0, -m02, where(pick1, -m12, d2)))
+    root = ops.sqrt(where(pick0, d0, where(pick1, d1, d2)))
     b = [row[0] / root, row[1] / root, row[2] / root]
-    a0, a1, a2 = np.abs(b[0]), np.abs(b[1]), np.abs(b[2])      # the sign rule: largest component positive
-    lead = np.where((a0 >= a1) & (a0 >= a2), b[0], np.where(a1 >= a2, b[1], b[2]))
-    flip = np.where(lead < 0, -1.0, 1.0)
+    a0, a1, a2 = ops.abs(b[0]), ops.abs(b[1]), ops.abs(b[2])   # the sign rule: largest component positive
+    lead = where(ops.both(a0 >= a1, a0 >= a2), b[0], where(a1 >= a2, b[1], b[2]))
+    flip = where(lead < 0, -1.0, 1.0)
     return b[0] * flip, b[1] * flip, b[2] * flip
 
 
-def decompose(x, g=None):
+def decompose(x, g=None, ops=VECTOR):
     """:func:`baseline`, then eqs 24 and 25.
 
     Returns ``b`` as three rows and ``R_+``, ``R_-`` as nine rows each (for E / s).
     """
-    b = baseline(x, g)
+    b = baseline(x, g, ops)
     inv_bb = 1.0 / (b[0] * b[0] + b[1] * b[1] + b[2] * b[2])
     cols = [(x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])]
     cof = [_cross(cols[1], cols[2]), _cross(cols[2], cols[0]), _cross(cols[0], cols[1])]   # columns of C

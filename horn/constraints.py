@@ -118,7 +118,12 @@ def require_essential(En, tol=DEFAULT_TOL):
 def require_essential_rows(x, lead, tol, g=None):
     """:func:`require_essential` on the scaled rows of :mod:`horn._kernel` (``g``: their Gram entries)."""
     res = _residuals(x, lead, g)
-    worst = np.maximum(res.det, res.cubic)
+    require_small(res.det, res.cubic, tol)
+
+
+def require_small(det, cubic, tol):
+    """Raise unless both residuals are at most ``tol``; scalars (one matrix) or arrays (a stack)."""
+    worst = np.asarray(np.maximum(det, cubic))
     bad = ~(worst <= tol)
     if bad.any():
         raise ValueError(

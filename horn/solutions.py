@@ -8,14 +8,19 @@ and ``R_- = F R_+`` (eq 29) with ``F`` the half-turn about ``b`` (eq 28)::
 ``-E`` decomposes as ``(-b, R_+)`` and ``(+b, R_-)``, so a set of ray pairs,
 which fixes ``E`` only up to scale and sign, allows four combinations.
 """
+import math
 from typing import NamedTuple
 
 import numpy as np
 
 from . import _kernel
 from ._array import DEFAULT_TOL, as_matrices, as_vectors, dot, max_abs, outer, require_nonzero
-from .constraints import require_essential_rows, require_finite_nonzero
+from .constraints import require_finite_nonzero, require_small
 from .coplanarity import _skew
+
+
+#: Matrices per pass of the batched kernel: small enough for the working arrays to stay in cache.
+CHUNK = 65536
 
 
 class Solutions(NamedTuple):
@@ -67,17 +72,45 @@ def decompose(E, tol=DEFAULT_TOL, check=True):
     >>> np.allclose(sol.R[0], flip(b) @ R)
     True
     """
-    x, s, lead = _kernel.scaled_rows(as_matrices(E, check_finite=False))
-    require_finite_nonzero(s.reshape(lead))
-    g = _kernel.gram(x)
+    E = as_matrices(E, check_finite=False)
+    if E.ndim == 2:
+        return _decompose_one(E, tol, check)
+    lead = E.shape[:-2]
+    flat = E.reshape(-1, 9)
+    n = len(flat)
+    b_rows, R_rows = np.empty((6, n)), np.empty((18, n))
+    scale, det, cubic = np.empty(n), np.empty(n), np.empty(n)
+    with np.errstate(invalid="ignore", divide="ignore"):   # bad members are reported below
+        for start in range(0, n, CHUNK):                    # chunks that stay in the processor's cache
+            part = slice(start, start + CHUNK)
+            x, s, _ = _kernel.scaled_rows(flat[part])
+            g = _kernel.gram(x)
+            if check:
+                det[part], cubic[part] = _kernel.residuals(x, g)
+            bn, Rp, Rm = _kernel.decompose(x, g)
+            bs = [c * s for c in bn]
+            b_rows[:, part] = bs + [-c for c in bs]
+            R_rows[:, part] = Rp + Rm
+            scale[part] = s
+    require_finite_nonzero(scale.reshape(lead))
     if check:
-        require_essential_rows(x, lead, tol, g)
-    bn, Rp, Rm = _kernel.decompose(x, g)
+        require_small(det.reshape(lead), cubic.reshape(lead), tol)
+    # Written row-wise (contiguous) and returned as a transposed view, without a copy.
+    return Solutions(b=b_rows.T.reshape(lead + (2, 3)), R=R_rows.T.reshape(lead + (2, 3, 3)))
+
+
+def _decompose_one(E, tol, check):
+    """:func:`decompose` of a single matrix, on Python floats: the same operations, less overhead."""
+    flat = E.ravel().tolist()
+    s = max(map(abs, flat))
+    require_finite_nonzero(np.float64(s) if all(map(math.isfinite, flat)) else np.float64(np.nan))
+    x = [v / s for v in flat]
+    g = _kernel._gram(x)
+    if check:
+        require_small(*_kernel.residuals(x, g, _kernel.SCALAR), tol)
+    bn, Rp, Rm = _kernel.decompose(x, g, _kernel.SCALAR)
     bs = [c * s for c in bn]
-    # Stacked row-wise (contiguous writes) and returned as a transposed view, without a copy.
-    b = np.stack(bs + [-c for c in bs]).T.reshape(lead + (2, 3))
-    R = np.stack(Rp + Rm).T.reshape(lead + (2, 3, 3))
-    return Solutions(b=b, R=R)
+    return Solutions(b=np.array(bs + [-c for c in bs]).reshape(2, 3), R=np.array(Rp + Rm).reshape(2, 3, 3))
 
 
 def solutions(E, tol=DEFAULT_TOL, check=True):

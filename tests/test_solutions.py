@@ -102,3 +102,19 @@ def test_random_rotation_is_uniform_enough():
     assert np.abs(R.mean(axis=0)).max() < 0.02
     assert np.allclose(R @ R.transpose(0, 2, 1), np.eye(3), atol=1e-14)
     assert (np.linalg.det(R) > 0).all()
+
+
+def test_chunked_stacks_are_exactly_a_loop_and_report_the_right_member(monkeypatch):
+    import horn.solutions
+    monkeypatch.setattr(horn.solutions, "CHUNK", 7)
+    E, _, _ = horn.random_essential(13, size=50)
+    sol = horn.decompose(E)
+    for k in range(50):
+        one = horn.decompose(E[k])
+        assert np.array_equal(sol.b[k], one.b) and np.array_equal(sol.R[k], one.R)
+    E[23] = np.eye(3)
+    with pytest.raises(ValueError, match=r"stack index \(23,\)"):
+        horn.decompose(E)
+    E[23] = 0
+    with pytest.raises(ValueError, match=r"zero matrix.*\(23,\)"):
+        horn.decompose(E)
