@@ -105,8 +105,8 @@ def test_random_rotation_is_uniform_enough():
 
 
 def test_chunked_stacks_are_exactly_a_loop_and_report_the_right_member(monkeypatch):
-    import horn.solutions
-    monkeypatch.setattr(horn.solutions, "CHUNK", 7)
+    import importlib
+    monkeypatch.setattr(importlib.import_module("horn.solutions"), "CHUNK", 7)   # the module, not the function
     E, _, _ = horn.random_essential(13, size=50)
     sol = horn.decompose(E)
     for k in range(50):
