@@ -60,21 +60,16 @@ def _cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-def _gram(x):
-    """The six distinct entries of E E^T: (m00, m11, m22, m01, m02, m12)."""
+def gram(x):
+    """The six distinct entries of E E^T, (m00, m11, m22, m01, m02, m12), shared by both kernels."""
     r0, r1, r2 = x[0:3], x[3:6], x[6:9]
     d = lambda u, v: u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
     return d(r0, r0), d(r1, r1), d(r2, r2), d(r0, r1), d(r0, r2), d(r1, r2)
 
 
-def gram(x):
-    """The six distinct entries of E E^T, (m00, m11, m22, m01, m02, m12), for reuse by both kernels."""
-    return _gram(x)
-
-
 def residuals(x, g=None, ops=VECTOR):
     """Scale-free residuals ``|det E| / |E|^3`` and ``|2 E E^T E - Tr(E E^T) E| / |E|^3``."""
-    m00, m11, m22, m01, m02, m12 = _gram(x) if g is None else g
+    m00, m11, m22, m01, m02, m12 = gram(x) if g is None else g
     tr = m00 + m11 + m22
     f3 = tr * ops.sqrt(tr)
     c1, c2, c3 = (x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])
@@ -97,7 +92,7 @@ def residuals(x, g=None, ops=VECTOR):
 def baseline(x, g=None, ops=VECTOR):
     """Eq 12 with the largest-diagonal rule of eq 13 and the sign rule: ``b`` (for E / s) as three rows."""
     where = ops.where
-    m00, m11, m22, m01, m02, m12 = _gram(x) if g is None else g
+    m00, m11, m22, m01, m02, m12 = gram(x) if g is None else g
     half = 0.5 * (m00 + m11 + m22)
     d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of b b^T
     pick0 = ops.both(d0 >= d1, d0 >= d2)                      # argmax, ties to the lower index

@@ -22,19 +22,22 @@ class Residual(NamedTuple):
     """``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``."""
 
 
-def normalized(E):
+NO_POSE = "the zero matrix has no baseline and no rotation"
+
+
+def normalized(E, name="E", why=NO_POSE):
     """Validated ``E``, its largest absolute entry ``s`` (..., 1, 1) and ``E / s``; rejects zero matrices."""
-    E = as_matrices(E)
+    E = as_matrices(E, name)
     s = max_abs(E, (-2, -1))
-    require_some_entry(s[..., 0, 0])
+    require_some_entry(s[..., 0, 0], name, why)
     return E, s, E / s
 
 
-def require_some_entry(s):
+def require_some_entry(s, name="E", why=NO_POSE):
     """Raise for members whose largest absolute entry ``s`` is zero."""
     zero = s == 0
     if zero.any():
-        raise ValueError(f"E is the zero matrix{_where(zero)}: the zero matrix has no baseline and no rotation")
+        raise ValueError(f"{name} is the zero matrix{_where(zero)}: {why}")
 
 
 def require_finite_nonzero(s):

@@ -7,7 +7,7 @@ not decomposable (section 1 of the paper).
 """
 import numpy as np
 
-from ._array import _where, as_matrices, as_vectors, max_abs
+from ._array import _where, as_vectors, max_abs
 from .constraints import normalized
 
 
@@ -130,12 +130,8 @@ def nearest_rotation(M):
            [0., 1., 0.],
            [0., 0., 1.]])
     """
-    M = as_matrices(M, "M")
-    s = max_abs(M, (-2, -1))
-    zero = s[..., 0, 0] == 0
-    if zero.any():
-        raise ValueError(f"M is the zero matrix{_where(zero)}: no rotation is nearest to it")
-    U, _, Vt = np.linalg.svd(M / s)
+    _, _, Mn = normalized(M, "M", "no rotation is nearest to it")
+    U, _, Vt = np.linalg.svd(Mn)
     d = np.sign(np.linalg.det(U @ Vt))
     d = np.where(d == 0, 1.0, d)
     U = U * np.stack([np.ones_like(d), np.ones_like(d), d], axis=-1)[..., None, :]

@@ -105,7 +105,7 @@ def _decompose_one(E, tol, check):
     s = max(map(abs, flat))
     require_finite_nonzero(np.float64(s) if all(map(math.isfinite, flat)) else np.float64(np.nan))
     x = [v / s for v in flat]
-    g = _kernel._gram(x)
+    g = _kernel.gram(x)
     if check:
         require_small(*_kernel.residuals(x, g, _kernel.SCALAR), tol)
     bn, Rp, Rm = _kernel.decompose(x, g, _kernel.SCALAR)
