@@ -9,7 +9,7 @@ symbols (:func:`is_zero`); no floating-point number may take part.
 """
 import sympy as sp
 
-__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "general_pose", "is_zero", "reduced", "equal"]
+__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "cofactors", "general_pose", "general_essential", "is_zero", "reduced", "equal"]
 
 
 def vector(name, n=3):
@@ -69,6 +69,32 @@ def det(M):
     """
     c1, c2, c3 = (M[:, i] for i in range(3))
     return c1.dot(c2.cross(c3))
+
+
+def cofactors(M):
+    """The cofactor matrix of a 3x3 symbolic matrix, its columns the cross products of columns of ``M``.
+
+    Columns ``m2 x m3, m3 x m1, m1 x m2``: the same matrix as ``M.cofactor_matrix()`` (the paper's
+    eq 19 writes its transpose, the adjugate), built without minors.
+
+    >>> G = sp.Matrix(3, 3, sp.symbols("g0:9"))
+    >>> is_zero(cofactors(G) - G.cofactor_matrix())
+    True
+    """
+    m1, m2, m3 = (M[:, i] for i in range(3))
+    return sp.Matrix.hstack(m2.cross(m3), m3.cross(m1), m1.cross(m2))
+
+
+def general_essential():
+    """Every essential matrix: ``(b, q, R, B, E)`` with ``(b, q, R)`` of :func:`general_pose`, ``B = skew(b)``, ``E = B R``.
+
+    >>> b, q, R, B, E = general_essential()
+    >>> is_zero(E - skew(b) * R)
+    True
+    """
+    b, q, R = general_pose()
+    B = skew(b)
+    return b, q, R, B, B * R
 
 
 def general_pose():
