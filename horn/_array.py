@@ -56,9 +56,8 @@ def as_vectors(v, name):
 
 
 def require_nonzero(a, name, what):
-    """Raise if any member of a stack of vectors or matrices is exactly zero."""
-    axes = (-2, -1) if a.ndim >= 2 and a.shape[-2:] == (3, 3) else (-1,)
-    zero = ~(a != 0).any(axis=axes)
+    """Raise if any vector (last axis) of a stack is exactly zero."""
+    zero = ~(a != 0).any(axis=-1)
     if zero.any():
         raise ValueError(f"{name} is zero{_where(zero)}: {what}")
 

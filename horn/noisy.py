@@ -7,7 +7,7 @@ not decomposable (section 1 of the paper).
 """
 import numpy as np
 
-from ._array import _where, as_vectors, max_abs
+from ._array import as_vectors, max_abs, require_nonzero
 from .constraints import normalized
 
 
@@ -52,9 +52,7 @@ def eight_point(l, r):
     if l.shape[-2] < 8:
         raise ValueError(f"the eight-point method needs at least 8 ray pairs, got {l.shape[-2]}")
     for v, name in ((l, "l"), (r, "r")):
-        zero = ~(v != 0).any(axis=-1)
-        if zero.any():
-            raise ValueError(f"{name} holds a zero ray{_where(zero)}")
+        require_nonzero(v, name, "a zero ray has no direction")
     l = l / max_abs(l, (-1,))
     r = r / max_abs(r, (-1,))
     l = l / np.sqrt((l * l).sum(-1, keepdims=True))

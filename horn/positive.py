@@ -10,7 +10,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._array import DEFAULT_TOL, _where, as_matrices, as_vectors, cross, dot, matvec, max_abs
+from ._array import DEFAULT_TOL, _where, as_matrices, as_vectors, cross, dot, matvec, max_abs, require_nonzero
 from .solutions import solutions
 
 
@@ -64,9 +64,7 @@ def depths(l, r, b, R):
     b = as_vectors(b, "b")
     R = as_matrices(R, "R")
     for v, name in ((l, "l"), (r, "r")):
-        zero = ~(v != 0).any(axis=-1)
-        if zero.any():
-            raise ValueError(f"{name} holds a zero ray{_where(zero)}")
+        require_nonzero(v, name, "a zero ray has no direction")
     sl, sr = max_abs(l, (-1,)), max_abs(r, (-1,))
     sb = max_abs(b, (-1,))
     sb = np.where(sb > 0, sb, 1.0)
