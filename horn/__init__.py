@@ -25,7 +25,7 @@ member on its own; bad input raises ``ValueError``.
 from ._array import DEFAULT_TOL
 from .baseline import baseline, baseline_outer
 from .columns import column_crosses
-from .constraints import Residual, essential_residual, is_essential
+from .constraints import Residual, det, essential_residual, is_essential
 from .coplanarity import coplanarity, essential, skew, unskew
 from .notation import from_opencv, swap_cameras, to_opencv
 from .noisy import eight_point, nearest_essential, nearest_rotation, relative_pose
@@ -40,7 +40,7 @@ __version__ = "0.1.0"
 __all__ = [
     "DEFAULT_TOL",
     "skew", "unskew", "essential", "coplanarity",
-    "essential_residual", "is_essential", "Residual",
+    "det", "essential_residual", "is_essential", "Residual",
     "baseline", "baseline_outer", "column_crosses",
     "cofactors", "rotation",
     "decompose", "solutions", "flip", "rodrigues", "Solutions",

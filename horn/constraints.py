@@ -11,6 +11,7 @@ import numpy as np
 
 from . import _kernel
 from ._array import DEFAULT_TOL, _where, as_matrices, max_abs
+from ._array import det as _triple_product
 
 
 class Residual(NamedTuple):
@@ -51,6 +52,34 @@ def require_finite_nonzero(s):
 def _residuals(x, lead, g=None):
     res = _kernel.residuals(x, g)
     return Residual(det=res[0].reshape(lead), cubic=res[1].reshape(lead))
+
+
+def det(E):
+    """The determinant of ``E`` as the triple product of its columns, ``e1 . (e2 x e3)``.
+
+    Section 2's constraint on an essential matrix is ``det E = 0``.  Every member is computed
+    by the same correctly rounded multiplications and subtractions in a fixed order, so the
+    result, exact zeros included, is the same bit for bit on every machine.
+    ``np.linalg.det`` is LAPACK's LU factorization instead, whose operations depend on the
+    machine's BLAS kernel: on a singular matrix the two give different rounding noise, and
+    whether it is exactly zero differs from one machine to the next.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    d : ndarray, shape (...)
+
+    Examples
+    --------
+    >>> float(det([[1, 2, 3], [4, 5, 6], [7, 8, 10]]))
+    -3.0
+    >>> float(det(essential([1, 2, 3], np.eye(3))))  # integer entries: exactly 0
+    0.0
+    """
+    return _triple_product(as_matrices(E))
 
 
 def essential_residual(E):
