@@ -126,8 +126,8 @@ def count_positive(E, l, r, tol=DEFAULT_TOL, check=True):
     Examples
     --------
     >>> scene = synthetic_scene(np.random.default_rng(1), 10)
-    >>> count_positive(scene.E, scene.l, scene.r).max()
-    np.int64(10)
+    >>> count_positive(scene.E, scene.l, scene.r)
+    array([10,  0,  0,  0])
     """
     return _count(solutions(E, tol, check), l, r)
 

@@ -153,8 +153,8 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
     >>> s = synthetic_scene(0, n=6)
     >>> s.l.shape, bool(np.allclose(s.l[:, 2], 1))
     ((6, 3), True)
-    >>> np.abs(coplanarity(s.l, s.r, s.b, s.R)).max() < 1e-12
-    np.True_
+    >>> bool(np.abs(coplanarity(s.l, s.r, s.b, s.R)).max() < 1e-12)
+    True
     """
     rng = np.random.default_rng(rng)
     if b is None:
