@@ -3,6 +3,8 @@
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
 # make student    the course edition, every solution hidden, into _build/student/_build/html
 # make assignments  one assignment notebook per chapter into _build/assignments (reference copies in solutions/)
+# make portable   the portability passes: BLAS/LAPACK results perturbed, numpy's SIMD dispatch
+#                 switched off, every notebook executed twice; no stored output may change
 # make browser    open every page of the built book in headless Chromium (after make book)
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
@@ -12,7 +14,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test book student assignments browser notebooks bench clean
+.PHONY: install test portable book student assignments browser notebooks bench clean
 
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -25,6 +27,11 @@ install: $(STAMP)
 test: $(STAMP)
 	PYTHONHASHSEED=0 $(PY) -m pytest tests horn --doctest-modules
 	PYTHONHASHSEED=0 $(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
+
+portable: $(STAMP)
+	$(PY) tools/portable.py perturbed
+	$(PY) tools/portable.py reduced-simd
+	$(PY) tools/portable.py twice
 
 book: $(STAMP)
 	rm -rf _build/html

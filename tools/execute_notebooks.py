@@ -15,23 +15,23 @@ import nbformat
 from nbclient import NotebookClient
 
 
-def execute(path):
-    nb = nbformat.read(path, as_version=4)
+def executed(nb, path):
+    """``nb`` (read from ``path``) executed top to bottom, in place, without timing metadata."""
+    os.environ.setdefault("PYTHONHASHSEED", "0")
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     client = NotebookClient(nb, kernel_name="python3", timeout=900, record_timing=False,
-                            resources={"metadata": {"path": str(path.parent)}})
+                            resources={"metadata": {"path": str(Path(path).parent)}})
     client.execute()
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
-    nbformat.write(nb, path)
+    return nb
 
 
 def main(argv):
-    os.environ.setdefault("PYTHONHASHSEED", "0")
     paths = [Path(p) for p in argv] or sorted(Path("book").glob("*.ipynb"))
     for path in paths:
         print(f"executing {path}", flush=True)
-        execute(path)
+        nbformat.write(executed(nbformat.read(path, as_version=4), path), path)
     return 0
 
 

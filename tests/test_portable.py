@@ -1,0 +1,80 @@
+"""The portability passes of ``make portable`` (tools/portable.py) and the wrapping they rely on."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import yaml
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "tools"))
+import portable  # noqa: E402
+
+PROBE = r"""
+import runpy, json, numpy as np
+runpy.run_path(%r)
+import numpy.lib._polynomial_impl as poly
+A = np.array([[0.0, -3, 2], [3, 0, -1], [-2, 1, 0]])          # skew([1, 2, 3]): det exactly 0
+B = np.arange(9.0).reshape(3, 3)
+out = {
+    "det": float(np.linalg.det(A)),
+    "det_exact": float(np.linalg.det.__wrapped__(A)),
+    "matmul": float(np.abs(np.matmul(A, B) - A @ B).max()),
+    "einsum": float(np.abs(np.einsum("ij,jk->ik", A, B) - A @ B).max()),
+    "svd_last": float(np.linalg.svd(A, compute_uv=False)[-1]),
+    "polyfit_wrapped": poly.lstsq is np.linalg.lstsq and hasattr(poly.lstsq, "__wrapped__"),
+    "int_dot": repr(np.dot(np.arange(3), np.arange(3))),
+}
+try:
+    np.linalg.inv(np.zeros((3, 3)))
+    out["inv_raises"] = False
+except np.linalg.LinAlgError:
+    out["inv_raises"] = True
+print(json.dumps(out))
+"""
+
+
+def probe():
+    code = PROBE % str(ROOT / "tools" / "perturb_blas.py")
+    return json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+
+
+def test_perturbation_moves_blas_results_and_exact_zeros_by_a_few_ulps():
+    got = probe()
+    eps = 2.0**-52
+    assert got["det_exact"] == 0 and got["det"] != 0 and abs(got["det"]) <= 3 * eps * 3**3
+    assert 0 < got["matmul"] <= 3 * eps * 3 * 8 and 0 < got["einsum"] <= 3 * eps * 3 * 8
+    assert got["svd_last"] != 0                     # a zero singular value moves too
+    assert got["polyfit_wrapped"]                   # numpy's own modules see the wrapped lstsq
+    assert got["inv_raises"]                        # errors are not hidden
+    assert got["int_dot"] == "np.int64(5)"          # integers are exact and stay so
+
+
+def test_reduced_simd_switches_off_only_dispatch_targets_of_this_cpu():
+    from numpy._core import _multiarray_umath as m
+    targets = portable.dispatch_targets()
+    assert set(targets) <= set(m.__cpu_dispatch__)
+    assert not set(targets) & set(m.__cpu_baseline__)
+    assert all(m.__cpu_features__[f] for f in targets)
+
+
+def test_outputs_compared_twice_skip_timings_and_apply_the_sanitizers():
+    nb = nbformat.v4.new_notebook(cells=[
+        nbformat.v4.new_code_cell("x", outputs=[nbformat.v4.new_output("stream", name="stdout", text="at 0x7f3a2b1c9d80\n")]),
+        nbformat.v4.new_code_cell("t", metadata={"tags": ["nbval-ignore-output"]},
+                                  outputs=[nbformat.v4.new_output("stream", name="stdout", text="1.23 s\n")])])
+    (k, text), = portable.outputs(nb, portable.sanitizers())
+    assert k == 0 and "0xADDRESS" in text and "0x7f3a" not in text
+
+
+def test_ci_and_the_workflow_run_the_passes():
+    ci = (ROOT / ".ci" / "run").read_text()
+    assert "make test" in ci and "make portable" in ci
+    make = (ROOT / "Makefile").read_text()
+    for what in ("perturbed", "reduced-simd", "twice"):
+        assert f"tools/portable.py {what}" in make
+    workflow = yaml.safe_load((ROOT / ".github" / "workflows" / "book.yml").read_text())
+    assert any("bash .ci/run" in s.get("run", "") for s in workflow["jobs"]["build"]["steps"])
+    for text in (ci, make):
+        assert "OPENBLAS_CORETYPE" not in text and "OPENBLAS_L2_SIZE" not in text

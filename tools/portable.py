@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""The portability passes (``make portable``): no stored output may depend on the machine.
+
+Usage: python tools/portable.py perturbed | reduced-simd | twice
+
+``perturbed``
+    nbval of every notebook, each kernel started with ``tools/perturb_blas.py`` as an IPython
+    start-up file (in a temporary IPYTHONDIR), which moves every BLAS/LAPACK result by a few
+    ulps.  Fails if any stored output changes, or if the wrapping was not in force in every
+    notebook's kernel.
+``reduced-simd``
+    nbval of every notebook with ``NPY_DISABLE_CPU_FEATURES`` switching off every SIMD dispatch
+    target of numpy's own loops that this CPU has (AVX2/FMA3 and AVX-512 on x86-64), so that
+    ``exp``, ``log``, ``arccos``, ``power`` and the reductions take their baseline paths.  The list
+    is read from numpy at run time; with nothing to switch off the pass says so and is skipped.
+``twice``
+    Executes every notebook twice in a row and fails if any output, figures included, differs
+    between the two runs (cells tagged ``nbval-ignore-output``, the timings, excepted).
+
+None of them sets or changes ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE``: some machines set
+them on purpose.
+"""
+import configparser
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BOOK = ROOT / "book"
+NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
+
+
+def has_code(path):
+    """Whether a notebook has a code cell, and so a kernel under nbval."""
+    cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
+    return any(c["cell_type"] == "code" and "".join(c["source"]).strip() for c in cells)
+NBVAL = [sys.executable, "-m", "pytest", "-q", "--nbval", "--nbval-current-env",
+         "--nbval-sanitize-with", str(BOOK / "sanitize.cfg"), str(BOOK)]
+
+
+def nbval(env):
+    env = dict(os.environ, PYTHONHASHSEED="0", **env)
+    return subprocess.run(NBVAL, cwd=ROOT, env=env).returncode
+
+
+def perturbed():
+    with tempfile.TemporaryDirectory() as tmp:
+        startup = Path(tmp, "ipython", "profile_default", "startup")
+        startup.mkdir(parents=True)
+        shutil.copy(ROOT / "tools" / "perturb_blas.py", startup / "00-perturb-blas.py")
+        log = Path(tmp, "log")
+        log.mkdir()
+        code = nbval({"IPYTHONDIR": str(startup.parent.parent), "HORN_PERTURB_LOG": str(log)})
+        counts = [json.loads(p.read_text()) for p in log.glob("*.json")]
+    kernels, calls = len(counts), sum(sum(c.values()) for c in counts)
+    print(f"perturbation pass: the wrapping was in force in {kernels} kernels, {calls} results moved")
+    expected = sum(map(has_code, NOTEBOOKS))
+    if kernels < expected or calls == 0:
+        print(f"the wrapping did not reach every notebook ({kernels} kernels for {expected} notebooks with code)")
+        return 1
+    return code
+
+
+def dispatch_targets():
+    """numpy's SIMD dispatch targets that this CPU has, beyond the build's baseline."""
+    from numpy._core import _multiarray_umath as m
+    return [f for f in m.__cpu_dispatch__ if m.__cpu_features__.get(f)]
+
+
+def reduced_simd():
+    targets = dispatch_targets()
+    if not targets:
+        print("reduced-SIMD pass skipped: this CPU has no SIMD dispatch targets beyond numpy's baseline")
+        return 0
+    env = {"NPY_DISABLE_CPU_FEATURES": " ".join(targets)}
+    check = subprocess.run([sys.executable, "-c", "from numpy._core import _multiarray_umath as m; "
+                            f"print(any(m.__cpu_features__[f] for f in {targets!r}))"],
+                           env=dict(os.environ, **env), capture_output=True, text=True)
+    if check.stdout.strip() != "False":
+        print(f"could not switch off {targets}: {check.stdout}{check.stderr}")
+        return 1
+    print(f"reduced-SIMD pass: NPY_DISABLE_CPU_FEATURES={env['NPY_DISABLE_CPU_FEATURES']!r}")
+    return nbval(env)
+
+
+def sanitizers():
+    config = configparser.ConfigParser()
+    config.read(BOOK / "sanitize.cfg")
+    return [(re.compile(config[s]["regex"]), config[s]["replace"]) for s in config.sections()]
+
+
+def outputs(nb, subs):
+    """Every output of every code cell, as comparable text, with the sanitizers applied."""
+    found = []
+    for k, cell in enumerate(nb.cells):
+        if cell.cell_type != "code" or "nbval-ignore-output" in cell.metadata.get("tags", []):
+            continue
+        for out in cell.get("outputs", []):
+            out = {key: value for key, value in out.items() if key not in ("execution_count", "metadata")}
+            text = json.dumps(out, sort_keys=True)
+            for pattern, replace in subs:
+                text = pattern.sub(replace, text)
+            found.append((k, text))
+    return found
+
+
+def twice():
+    sys.path.insert(0, str(ROOT / "tools"))
+    from execute_notebooks import executed
+    import nbformat
+    subs, differ = sanitizers(), []
+    for path in NOTEBOOKS:
+        runs = [outputs(executed(nbformat.read(path, as_version=4), path), subs) for _ in range(2)]
+        cells = sorted({k for (k, a), (_, b) in zip(*runs) if a != b}
+                       | ({len(runs[0])} if len(runs[0]) != len(runs[1]) else set()))
+        print(f"{path.name}: {'identical' if not cells else f'differs in cells {cells}'}", flush=True)
+        if cells:
+            differ.append(path.name)
+    return 1 if differ else 0
+
+
+if __name__ == "__main__":
+    passes = {"perturbed": perturbed, "reduced-simd": reduced_simd, "twice": twice}
+    if len(sys.argv) != 2 or sys.argv[1] not in passes:
+        sys.exit(__doc__)
+    sys.exit(passes[sys.argv[1]]())
