@@ -26,8 +26,11 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 PAGES = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
                if not p.relative_to(HTML).parts[0].startswith("_"))
 
-pytestmark = [pytest.mark.skipif(not HTML.is_dir(), reason="build the book first: make book"),
-              pytest.mark.skipif(CHROMIUM is None, reason="chromium is not installed")]
+# A missing book or browser is a failure, never a skip: a green run must mean the pages were read.
+if not HTML.is_dir():
+    pytest.fail(f"{HTML.relative_to(ROOT)} does not exist: build the book first (make book)", pytrace=False)
+if CHROMIUM is None:
+    pytest.fail("chromium is not installed (Debian: apt-get install chromium)", pytrace=False)
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):

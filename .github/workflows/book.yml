@@ -1,4 +1,6 @@
-# Build the book strictly and publish _build/html to GitHub Pages.
+# Run CI's own script, .ci/run, on a clean checkout, then publish _build/html to GitHub Pages.
+# The job runs in Debian bookworm with Python 3.11, the system CI uses, so .ci/run installs
+# Debian's chromium with apt-get as it does there.
 name: book
 
 on:
@@ -18,15 +20,13 @@ concurrency:
 jobs:
   build:
     runs-on: ubuntu-latest
+    container: python:3.11-bookworm
     steps:
       - uses: actions/checkout@v4
-      - uses: actions/setup-python@v5
-        with:
-          python-version: "3.11"
-      - name: Test, then build the book strictly
-        run: |
-          make test
-          make book
+      - name: CI's script, every step of it
+        run: bash .ci/run
+        env:
+          CI: "true"
       - uses: actions/upload-pages-artifact@v3
         with:
           path: _build/html
