@@ -100,7 +100,7 @@ def nearest_essential(E):
     U, S, Vt = np.linalg.svd(En)
     mean = 0.5 * (S[..., 0] + S[..., 1])
     D = np.stack([mean, mean, np.zeros_like(mean)], axis=-1)
-    return s * ((U * D[..., None, :]) @ Vt)
+    return s * np.matmul(U * D[..., None, :], Vt)
 
 
 def nearest_rotation(M):
@@ -130,10 +130,10 @@ def nearest_rotation(M):
     """
     _, _, Mn = normalized(M, "M", "no rotation is nearest to it")
     U, _, Vt = np.linalg.svd(Mn)
-    d = np.sign(np.linalg.det(U @ Vt))
+    d = np.sign(np.linalg.det(np.matmul(U, Vt)))
     d = np.where(d == 0, 1.0, d)
     U = U * np.stack([np.ones_like(d), np.ones_like(d), d], axis=-1)[..., None, :]
-    return U @ Vt
+    return np.matmul(U, Vt)
 
 
 def relative_pose(l, r, strict=False):
