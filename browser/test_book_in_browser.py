@@ -1,36 +1,61 @@
-"""The built book, opened page by page in headless Chromium (make browser, after make book).
+"""The built book as its readers see it: every page of both editions, in Chromium, at 1280 and 390 px.
 
-Serves _build/html on 127.0.0.1, loads every page, lets MathJax run, and fails if an equation is
-left untypeset or MathJax reports an error, a page shows a Sphinx error box, an internal link or
-image is broken, or the proof ledger misses an equation.  Saves screenshots of a few pages under
-_build/screenshots/ for review.
+``make browser`` (after ``make book`` and ``make student``).  Playwright drives Debian's
+``chromium``; each edition is served on 127.0.0.1 and every request to any other host is blocked,
+so MathJax and everything else must come from the book itself.  On every page, at both widths,
+the test fails if:
+
+- the rendered text outside code blocks and typeset math contains TeX (``$``, ``\\mathbf`` ...);
+- an equation whose source has ``\\tag{N}`` is not a display showing "(N)";
+- a theorem box for eq N does not show N in its title, or any box shows a number of its own;
+- MathJax reports an error, or the console logs one;
+- an element overflows the viewport, or is clipped, without a horizontal scroll container;
+- a figure's alt text is empty or a file name, or its image has fewer than 1.5 pixels per CSS pixel;
+- a request goes to a host other than localhost;
+- a proof cell or a numeric-check cell lacks its label, or the page shows two search fields;
+- fewer equations are typeset than the page's source holds, or a Sphinx error box shows.
+
+Internal links and images must resolve, and the proof ledger must list eqs 1-29.  Screenshots of
+every page at both widths go to ``_build/screenshots/<edition>/``.
 """
 import functools
 import http.server
 import re
 import shutil
-import subprocess
 import threading
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 import pytest
+from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
-HTML = ROOT / "_build" / "html"
+EDITIONS = {"book": ROOT / "_build" / "html", "course": ROOT / "_build" / "student" / "_build" / "html"}
 SHOTS = ROOT / "_build" / "screenshots"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+# Chromium itself resolves no host but localhost, so nothing from outside can load; the test also
+# records every request to another host, and fails on it.
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
-         "--hide-scrollbars"]
-PAGES = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
-               if not p.relative_to(HTML).parts[0].startswith("_"))
+         "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1"]
+WIDTHS = {"desktop": 1280, "phone": 390}
+INSPECT = (Path(__file__).parent / "inspect_page.js").read_text(encoding="utf-8")
 
 # A missing book or browser is a failure, never a skip: a green run must mean the pages were read.
-if not HTML.is_dir():
-    pytest.fail(f"{HTML.relative_to(ROOT)} does not exist: build the book first (make book)", pytrace=False)
+for _edition, _html in EDITIONS.items():
+    if not _html.is_dir():
+        pytest.fail(f"{_html.relative_to(ROOT)} does not exist: build the {_edition} first "
+                    "(make book, make student)", pytrace=False)
 if CHROMIUM is None:
     pytest.fail("chromium is not installed (Debian: apt-get install chromium)", pytrace=False)
+
+
+def pages_of(html):
+    return sorted(p.relative_to(html).as_posix() for p in html.rglob("*.html")
+                  if not p.relative_to(html).parts[0].startswith("_") and p.name not in ("genindex.html", "search.html"))
+
+
+PAGES = [(edition, page) for edition, html in EDITIONS.items() for page in pages_of(html)]
 
 
 class _Quiet(http.server.SimpleHTTPRequestHandler):
@@ -39,21 +64,86 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
 
 
 @pytest.fixture(scope="module")
-def server():
-    handler = functools.partial(_Quiet, directory=str(HTML))
-    httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
-    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
-    thread.start()
-    yield f"http://127.0.0.1:{httpd.server_address[1]}"
-    httpd.shutdown()
+def servers():
+    running, urls = [], {}
+    for edition, html in EDITIONS.items():
+        httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), functools.partial(_Quiet, directory=str(html)))
+        threading.Thread(target=httpd.serve_forever, daemon=True).start()
+        running.append(httpd)
+        urls[edition] = f"http://127.0.0.1:{httpd.server_address[1]}"
+    yield urls
+    for httpd in running:
+        httpd.shutdown()
 
 
-def chromium(url, tmp_path, *extra):
-    profile = tmp_path / "profile"
-    out = subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", "--virtual-time-budget=20000",
-                          *extra, url], capture_output=True, text=True, timeout=120)
-    assert out.returncode == 0, out.stderr[-2000:]
-    return out.stdout
+@pytest.fixture(scope="module")
+def browser():
+    with sync_playwright() as p:
+        chromium = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS, headless=True)
+        yield chromium
+        chromium.close()
+
+
+def read_page(browser, url, width):
+    """Load ``url`` at ``width`` CSS px, no other host reachable; what the reader sees."""
+    context = browser.new_context(viewport={"width": width, "height": 900}, device_scale_factor=1)
+    blocked, console = [], []
+
+    def request(r):
+        if not r.url.startswith(("data:", "blob:")) and urlsplit(r.url).hostname not in ("127.0.0.1", "localhost"):
+            blocked.append(r.url)
+
+    page = context.new_page()
+    page.on("request", request)
+    page.on("console", lambda m: console.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: console.append(str(e)))
+    page.goto(url, wait_until="load")
+    if page.locator("script[src*='mathjax']").count():
+        page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise", timeout=30_000)
+    seen = page.evaluate(INSPECT)
+    seen.update(blocked=blocked, console=console)
+    return context, page, seen
+
+
+def problems(seen, source):
+    found = []
+    for key, what in [("tex", "raw TeX in the text"), ("tags", "equation labels"), ("boxes", "theorem boxes"),
+                      ("mathErrors", "MathJax errors"), ("figures", "figures"), ("console", "console errors"),
+                      ("cellLabels", "proof and check cells"),
+                      ("blocked", "requests to other hosts")]:
+        if seen[key]:
+            found.append(f"{what}: " + "; ".join(map(str, seen[key][:8])))
+    if seen["overflowCount"] or seen["pageWidth"] > seen["viewport"] + 1:
+        found.append(f"{seen['overflowCount']} elements overflow a {seen['viewport']}-px viewport (page "
+                     f"{seen['pageWidth']} px wide): " + "; ".join(seen["overflow"][:6]))
+    sources = len(re.findall(r'class="math notranslate nohighlight"', source))
+    if seen["typeset"] < sources:
+        found.append(f"only {seen['typeset']} of {sources} equations typeset")
+    if seen["searchFields"] > 1:
+        found.append(f"{seen['searchFields']} search fields")
+    if seen["errorBoxes"]:
+        found.append(f"{seen['errorBoxes']} Sphinx error boxes")
+    return found
+
+
+def test_both_editions_have_their_pages():
+    for edition, html in EDITIONS.items():
+        pages = pages_of(html)
+        assert "book/intro.html" in pages and "book/proof-ledger.html" in pages and len(pages) >= 15, edition
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("edition, page", PAGES)
+def test_page_as_a_reader_sees_it(edition, page, width, browser, servers):
+    context, tab, seen = read_page(browser, f"{servers[edition]}/{page}", WIDTHS[width])
+    try:
+        shot = SHOTS / edition / f"{Path(page).stem}-{WIDTHS[width]}.png"
+        shot.parent.mkdir(parents=True, exist_ok=True)
+        tab.screenshot(path=str(shot), full_page=True)
+    finally:
+        context.close()
+    found = problems(seen, (EDITIONS[edition] / page).read_text(encoding="utf-8"))
+    assert not found, f"{edition}/{page} at {WIDTHS[width]} px:\n  " + "\n  ".join(found)
 
 
 @functools.lru_cache(maxsize=None)
@@ -61,26 +151,9 @@ def ids_of(path):
     return set(re.findall(r'\bid="([^"]+)"', path.read_text(encoding="utf-8")))
 
 
-def test_there_are_pages():
-    assert "book/intro.html" in PAGES and "book/proof-ledger.html" in PAGES and len(PAGES) >= 15
-
-
-@pytest.mark.parametrize("page", PAGES)
-def test_page_typesets_and_has_no_errors(page, server, tmp_path):
-    dom = chromium(f"{server}/{page}", tmp_path, "--dump-dom")
-    assert "</html>" in dom
-    errors = re.findall(r'data-mjx-error="([^"]*)"', dom)
-    assert not errors, f"MathJax errors: {errors}"
-    untypeset = re.findall(r'<(?:span|div) class="math[^"]*"[^>]*>\s*(\\[(\[]|\$\$?)', dom)
-    assert not untypeset, f"{len(untypeset)} equations left untypeset"
-    math_sources = len(re.findall(r'class="math notranslate nohighlight"', (HTML / page).read_text(encoding="utf-8")))
-    assert dom.count("<mjx-container") >= math_sources
-    assert 'class="system-message"' not in dom and 'class="problematic"' not in dom, "a Sphinx error box"
-
-
-@pytest.mark.parametrize("page", PAGES)
-def test_internal_links_and_images_resolve(page):
-    path = HTML / page
+@pytest.mark.parametrize("edition, page", PAGES)
+def test_internal_links_and_images_resolve(edition, page):
+    path = EDITIONS[edition] / page
     html = path.read_text(encoding="utf-8")
     broken = []
     for attr, target in re.findall(r'\b(href|src)="([^"]+)"', html):
@@ -97,17 +170,10 @@ def test_internal_links_and_images_resolve(page):
     assert not broken, f"broken internal links or images: {sorted(set(broken))[:10]}"
 
 
-def test_proof_ledger_lists_every_equation(server, tmp_path):
-    dom = chromium(f"{server}/book/proof-ledger.html", tmp_path, "--dump-dom")
-    rows = re.findall(r"<tr[^>]*>\s*<td[^>]*>\s*(?:<p>)?\s*(\d+)\s*(?:</p>)?\s*</td>", dom)
-    assert sorted(map(int, rows)) == list(range(1, 30))
-    assert "missing" not in dom
-
-
-@pytest.mark.parametrize("page, height", [("book/intro.html", 1600), ("book/baseline.html", 1600),
-                                          ("book/solutions.html", 9000)])     # tall enough for the figure
-def test_screenshots_for_review(page, height, server, tmp_path):
-    SHOTS.mkdir(parents=True, exist_ok=True)
-    shot = SHOTS / (Path(page).stem + ".png")
-    chromium(f"{server}/{page}", tmp_path, f"--screenshot={shot}", f"--window-size=1280,{height}")
-    assert shot.exists() and shot.stat().st_size > 20_000
+@pytest.mark.parametrize("edition", EDITIONS)
+def test_proof_ledger_lists_every_equation(edition, browser, servers):
+    context, _, seen = read_page(browser, f"{servers[edition]}/book/proof-ledger.html", WIDTHS["desktop"])
+    context.close()
+    rows = [int(x) for x in seen["ledger"] if x.isdigit()]
+    assert sorted(rows) == list(range(1, 30))
+    assert "missing" not in seen["text"]
