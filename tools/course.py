@@ -63,6 +63,8 @@ def student(out):
     (out / "_config.yml").write_text(yaml.safe_dump(student_config(config), sort_keys=False), encoding="utf-8")
     for name in ("_toc.yml", "references.bib"):
         shutil.copy(ROOT / name, out / name)
+    for name in ("_static", "_ext"):
+        shutil.copytree(ROOT / name, out / name, ignore=shutil.ignore_patterns("__pycache__"))
     for path in sorted(BOOK.glob("*.ipynb")):
         nbformat.write(without_solutions(nbformat.read(path, as_version=4)), out / "book" / path.name)
 
