@@ -27,4 +27,6 @@ parts:
     chapters:
       - file: book/errata
       - file: book/proof-ledger
+      - file: book/api
+      - file: book/test-suite
       - file: book/references

@@ -56,7 +56,7 @@ def random_rotation(rng=None, size=None):
 
     Returns
     -------
-    R : ndarray, shape (*size, 3, 3)
+    R : ndarray, shape ``size + (3, 3)``
 
     Examples
     --------
@@ -88,7 +88,8 @@ def random_essential(rng=None, size=None):
     Returns
     -------
     Pose
-        ``E`` (*size, 3, 3), ``b`` (*size, 3), ``R`` (*size, 3, 3).
+        ``E`` of shape ``size + (3, 3)``, ``b`` of shape ``size + (3,)``, ``R`` of shape
+        ``size + (3, 3)``.
 
     Examples
     --------
@@ -108,7 +109,7 @@ class Scene(NamedTuple):
     points: np.ndarray
     """Scene points in left camera coordinates, (n, 3)."""
     l: np.ndarray
-    """Left rays in left coordinates, scaled to unit z: the image points (x, y, 1), (n, 3)."""
+    """Left rays in left coordinates, scaled to unit z (the image points (x, y, 1)), (n, 3)."""
     r: np.ndarray
     """Right rays in right coordinates, scaled to unit z, (n, 3)."""
     b: np.ndarray
