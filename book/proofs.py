@@ -54,28 +54,55 @@ def tests_calling(names):
     return found
 
 
+#: The kernel of :mod:`horn._kernel` that computes an equation when ``horn.decompose`` runs; the
+#: functions of the pairing cells are the readable versions the chapters explain.
+KERNELS = {12: "baseline", 13: "baseline", 19: "decompose", 24: "decompose", 25: "decompose"}
+_BOX = re.compile(r"```\{prf:\w+\} (Eqs? [^\n]*)\n:label: (eq-\d+)")
+
+
+def theorem_labels():
+    """``{N: label}``: the theorem box that states equation N (``Eqs 21 and 22`` is one box)."""
+    found = {}
+    for path in sorted(BOOK.glob("*.ipynb")):
+        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+            for title, label in _BOX.findall("".join(cell["source"])):
+                head = re.match(r"Eqs? ([\d ,and–-]+)", title).group(1)
+                for n in map(int, re.findall(r"\d+", head)):
+                    found.setdefault(n, label)
+    return found
+
+
 def ledger():
-    """One row per equation: chapter, proof cells, horn functions and tests."""
+    """One row per equation: chapter, theorem box, proof cells, horn functions, kernel and tests."""
     proofs, pairings = list(cells("proof")), list(cells("pairing"))
+    labels = theorem_labels()
     rows = []
     for n in EQUATIONS:
         proved = [(stem, k) for stem, k, src, tags in proofs if n in equations(tags) and "assert" in src]
         paired = [f for stem, k, src, tags in pairings if n in equations(tags) for f in horn_functions(src)]
         paired = list(dict.fromkeys(paired))
-        rows.append({"eq": n, "chapter": proved[0][0] if proved else None, "proofs": proved,
-                     "functions": paired, "tests": tests_calling(paired)})
+        rows.append({"eq": n, "chapter": proved[0][0] if proved else None, "label": labels.get(n),
+                     "proofs": proved, "functions": paired, "kernel": KERNELS.get(n),
+                     "tests": tests_calling(paired)})
     return rows
 
 
 def markdown(rows, tests_shown=2):
-    """The ledger as a MyST table, with links to the chapters."""
-    out = ["| eq | chapter | proof cells | `horn` | tests |", "|---|---|---|---|---|"]
+    """The ledger as a MyST table of links: theorem, chapter, functions, kernel and tests."""
+    out = ["| eq | proved in | `horn` | kernel | tests |", "|---|---|---|---|---|"]
     for row in rows:
-        chapter = f"{{doc}}`{row['chapter']}`" if row["chapter"] else "**missing**"
-        cells_ = ", ".join(f"{k}" for _, k in row["proofs"]) or "**missing**"
-        funcs = ", ".join(f"`{f}`" for f in row["functions"]) or "**missing**"
+        eq = f"{{prf:ref}}`{row['eq']} <{row['label']}>`" if row["label"] else f"{row['eq']} **no theorem box**"
+        chapter = f"{{doc}}`{row['chapter']}`" if row["chapter"] and row["proofs"] else "**missing**"
+        funcs = ", ".join(f"{{py:func}}`horn.{f}`" for f in row["functions"]) or "**missing**"
+        kernel = f"{{py:func}}`{row['kernel']} <horn._kernel.{row['kernel']}>`" if row["kernel"] else "(none)"
         tests = row["tests"][:tests_shown]
         more = f" and {len(row['tests']) - tests_shown} more" if len(row["tests"]) > tests_shown else ""
-        shown = "<br>".join(f"`{t}`" for t in tests) + more if tests else "**missing**"
-        out.append(f"| {row['eq']} | {chapter} | {cells_} | {funcs} | {shown} |")
+        shown = "<br>".join(_test_link(t) for t in tests) + more if tests else "**missing**"
+        out.append(f"| {eq} | {chapter} | {funcs} | {kernel} | {shown} |")
     return "\n".join(out)
+
+
+def _test_link(test):
+    """``file.py::name`` as a link to the test on the test-suite page."""
+    module, name = test.split("::")
+    return f"{{py:func}}`{name} <tests.{module[:-3]}.{name}>`"

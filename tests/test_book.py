@@ -64,3 +64,95 @@ def test_online_book_settings():
     workflow = yaml.safe_load((ROOT / ".github" / "workflows" / "book.yml").read_text())
     steps = [s.get("uses", "") for s in workflow["jobs"]["build"]["steps"]]
     assert any(s.startswith("actions/upload-pages-artifact") for s in steps)
+
+
+def markdown_cells():
+    for path in sorted(BOOK.glob("*.ipynb")):
+        for cell in json.loads(path.read_text())["cells"]:
+            if cell["cell_type"] == "markdown":
+                yield path.stem, "".join(cell["source"])
+
+
+def test_display_math_stands_in_a_paragraph_of_its_own():
+    # A $$ display that starts or ends inside a paragraph is paired as inline math by MyST: the
+    # equation loses its number and the rest of the paragraph shows raw TeX.
+    for stem, text in markdown_cells():
+        lines = text.split("\n")
+        inside = False
+        for i, line in enumerate(lines):
+            stripped = line.strip()
+            if not inside and stripped.startswith("$$"):
+                before = lines[i - 1].strip() if i else ""
+                assert not before or before.startswith(":"), f"{stem}: no blank line before {stripped[:50]}"
+                inside = "$$" not in stripped[2:]
+                closing = i if not inside else None
+            elif inside and "$$" in stripped:
+                inside, closing = False, i
+            else:
+                continue
+            if closing is not None:
+                assert lines[closing].rstrip().endswith("$$"), f"{stem}: text after a display: {lines[closing][-50:]}"
+                after = lines[closing + 1].strip() if closing + 1 < len(lines) else ""
+                assert not after, f"{stem}: no blank line after a display, before {after[:50]}"
+        assert "\\begin{equation}" not in text, f"{stem}: use $$ ... \\tag{{N}} $$, not a numbered environment"
+
+
+def test_theorem_boxes_show_the_papers_number_and_none_of_their_own():
+    boxes = 0
+    for stem, text in markdown_cells():
+        for kind, title, options in re.findall(r"```\{prf:(\w+)\} ?([^\n]*)\n((?::[\w-]+:[^\n]*\n)*)", text):
+            if kind == "proof":
+                continue
+            boxes += 1
+            label = re.search(r":label: (\S+)", options).group(1)
+            assert ":nonumber:" in options, f"{stem} {label}: a box numbered by sphinx-proof competes with the paper's"
+            eq = re.fullmatch(r"eq-(\d+)", label)
+            if eq:
+                assert re.match(rf"Eqs? (?:[\d ,]+and )?{eq.group(1)}\b", title), f"{stem} {label}: the title {title!r}"
+            else:
+                assert title and not re.match(r"Eqs? \d", title), f"{stem} {label}: a claim box has a name, not a number"
+    assert boxes >= 30
+
+
+CHAPTER_MODULES = {"notation": "notation", "coplanarity": "coplanarity", "essential-matrix": "constraints",
+                   "baseline": "baseline", "baseline-columns": "columns", "orientation": "orientation",
+                   "solutions": "solutions", "how-many-solutions": "positive", "svd-method": "svd",
+                   "noisy-essential": "noisy"}
+
+
+def test_the_api_page_documents_every_public_name():
+    import horn
+    api = "".join(text for stem, text in markdown_cells() if stem == "api")
+    documented = set(re.findall(r"\.\. auto(?:function|class|data):: (\w+)", api))
+    assert set(horn.__all__) <= documented, f"not on the API page: {sorted(set(horn.__all__) - documented)}"
+    assert ".. automodule:: horn._kernel" in api and ".. automodule:: horn.symbolic" in api
+
+
+def test_every_chapter_ends_with_the_functions_it_explains():
+    import horn
+    for stem, module in CHAPTER_MODULES.items():
+        boxes = [t for s, t in markdown_cells() if s == stem and "Functions in this chapter" in t]
+        assert len(boxes) == 1, f"{stem} has {len(boxes)} 'Functions in this chapter' boxes"
+        names = re.findall(r"\{py:obj\}`horn\.(\w+)`", boxes[0])
+        assert names and set(names) <= set(horn.__all__), f"{stem}: {names}"
+        own = {n for n in horn.__all__ if getattr(getattr(horn, n), "__module__", "") == f"horn.{module}"}
+        assert own <= set(names), f"{stem} does not list {sorted(own - set(names))}"
+
+
+def test_figures_have_alt_text_and_twice_the_pixel_density():
+    import base64
+    import struct
+    figures = 0
+    for path in sorted(BOOK.glob("*.ipynb")):
+        for cell in json.loads(path.read_text())["cells"]:
+            for out in cell.get("outputs", []):
+                if "image/png" not in out.get("data", {}):
+                    continue
+                figures += 1
+                alt = cell["metadata"].get("mystnb", {}).get("image", {}).get("alt", "")
+                assert len(alt.split()) >= 8 and not re.search(r"\.(png|svg|jpe?g)\b", alt), f"{path.name}: alt {alt!r}"
+                png = base64.b64decode(out["data"]["image/png"])
+                width = struct.unpack(">I", png[16:20])[0]
+                shown = out.get("metadata", {}).get("image/png", {}).get("width", width)
+                assert width >= 1.5 * shown, f"{path.name}: a {width}-px figure shown at {shown} CSS px"
+    assert figures >= 10

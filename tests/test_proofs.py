@@ -56,4 +56,4 @@ def test_the_ledger_page_shows_every_equation():
                     for cell in nb["cells"] for out in cell.get("outputs", []))
     assert shown == proofs.markdown(proofs.ledger()), "the ledger page is stale: run make notebooks"
     for n in proofs.EQUATIONS:
-        assert f"\n| {n} | {{doc}}`" in shown
+        assert f"\n| {{prf:ref}}`{n} <eq-" in shown, f"eq {n} has no link to its theorem box"
