@@ -41,6 +41,9 @@ async () => {
     if (!item.display || !shown) tags.push(`(${tag[1]}) ${item.display ? "has no visible label" : "is typeset inline"}: ${item.math.slice(0, 70)}`);
   }
 
+  // An equation number that Sphinx adds itself competes with the paper's \tag.
+  for (const eqno of main.querySelectorAll("span.eqno")) tags.push(`Sphinx's own equation number ${eqno.textContent.trim()}`);
+
   // 3. Theorem boxes: the paper's equation number, and no competing number.
   const boxes = [];
   for (const box of main.querySelectorAll("div.proof[id]")) {

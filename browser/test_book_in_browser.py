@@ -51,8 +51,10 @@ if CHROMIUM is None:
 
 
 def pages_of(html):
+    """Every page a reader reads: not Sphinx's own (search, index, module source) nor redirects."""
     return sorted(p.relative_to(html).as_posix() for p in html.rglob("*.html")
-                  if not p.relative_to(html).parts[0].startswith("_") and p.name not in ("genindex.html", "search.html"))
+                  if not p.relative_to(html).parts[0].startswith("_") and p.name not in ("genindex.html", "search.html")
+                  and 'http-equiv="Refresh"' not in p.read_text(encoding="utf-8")[:2000])
 
 
 PAGES = [(edition, page) for edition, html in EDITIONS.items() for page in pages_of(html)]
