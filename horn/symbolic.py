@@ -7,9 +7,13 @@ included, as ``q`` ranges over the non-zero quaternions.  An identity is proved
 when ``lhs - rhs`` reduces to exactly zero as a rational function of the
 symbols (:func:`is_zero`); no floating-point number may take part.
 """
+import json
+import os
+
 import sympy as sp
 
-__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "cofactors", "general_pose", "general_essential", "is_zero", "reduced", "equal"]
+__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "cofactors", "general_pose", "general_essential",
+           "is_zero", "decide", "establish", "ESTABLISHED", "reduced", "equal"]
 
 
 def vector(name, n=3):
@@ -108,26 +112,163 @@ def general_pose():
     return vector("b"), q, rotation(q)
 
 
+def _entries(expr, what="is_zero"):
+    """The entries of a sympy scalar or matrix; anything else is refused."""
+    if isinstance(expr, sp.MatrixBase):
+        if expr.shape[0] * expr.shape[1] == 0:
+            raise ValueError(f"{what} got an empty matrix, which proves nothing")
+        return list(expr)
+    if isinstance(expr, sp.Basic):
+        return [expr]
+    raise ValueError(f"{what} takes a sympy expression or matrix, got {type(expr).__name__} {expr!r}: "
+                     "a Python number or string proves nothing")
+
+
+def _fraction(e):
+    """Numerator and denominator of one entry over a common denominator, refusing a zero denominator."""
+    if e.has(sp.Float):
+        raise ValueError(f"a floating-point number takes part in {e}; proofs must be exact: "
+                         "write 1/2 as sp.Rational(1, 2), or convert with sp.nsimplify(x, rational=True)")
+    symbols = sorted(e.free_symbols, key=str)
+    if symbols and not e.is_rational_function(*symbols) or not symbols and not e.is_rational:
+        raise ValueError(f"{e} is not a rational function of its symbols with rational coefficients, "
+                         "the class of expressions is_zero decides")
+    for power in e.atoms(sp.Pow):
+        if power.exp.is_negative and sp.expand(power.base) == 0:
+            raise ValueError(f"a denominator is identically zero ({power.base}): the expression is 0/0 "
+                             "and proves nothing")
+    num, den = sp.fraction(sp.together(e))
+    if sp.expand(den) == 0:
+        raise ValueError(f"the common denominator of {e} is identically zero: 0/0 proves nothing")
+    return num, den
+
+
 def is_zero(expr):
     """Whether a symbolic scalar or matrix is identically zero, decided exactly.
 
-    Each entry is brought over a common denominator (``together``) and its
-    numerator expanded: the entry is zero exactly when that polynomial has no
-    terms.  No heuristic simplification takes part.  Raises ValueError if a
-    floating-point number appears, since a proof must not depend on rounding.
+    Decides exactly this class: entries that are rational functions of real symbols with
+    rational coefficients (sums, products, integer powers and quotients of symbols and
+    rationals; no floats, no ``sqrt``, no functions).  Each entry is brought over a common
+    denominator (``together``) and its numerator expanded: the entry is identically zero
+    exactly when that polynomial has no terms.  No heuristic simplification takes part.
+
+    An identity so decided holds wherever its denominators do not vanish.  ``is_zero`` refuses
+    (``ValueError``) what it cannot decide soundly: a denominator that is identically zero (so
+    that the entry is 0/0, as a division by ``det E`` would be), a floating-point number, an
+    expression outside the class, an empty matrix, and anything that is not a sympy object
+    (``0``, ``"0"``, ``True``).  Which denominators may vanish is the business of the
+    statement's hypotheses: see :func:`establish`.
 
     >>> b = vector("b")
     >>> is_zero(skew(b) * b)
     True
     >>> is_zero(skew(b) + skew(b).T), is_zero(skew(b) * skew(b))
     (True, False)
+    >>> x, y = sp.symbols("x y")
+    >>> zero1, zero2 = (x + y)**2 - x**2 - 2*x*y - y**2, (x - y)**2 - x**2 + 2*x*y - y**2
+    >>> is_zero(1 + zero1 / zero2)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: a denominator is identically zero (...): the expression is 0/0 and proves nothing
     """
-    entries = list(expr) if isinstance(expr, sp.MatrixBase) else [sp.sympify(expr)]
-    for e in entries:
-        if e.has(sp.Float):
-            raise ValueError(f"a floating-point number takes part in {e}; proofs must be exact")
-        if sp.expand(sp.numer(sp.together(e))) != 0:
+    for e in _entries(expr):
+        num, _ = _fraction(e)
+        if sp.expand(num) != 0:
             return False
+    return True
+
+
+def _factors(expr):
+    """The irreducible polynomial factors of an expression's numerator, as expanded polynomials."""
+    num, _ = sp.fraction(sp.together(expr))
+    return [sp.expand(f) for f, _ in sp.factor_list(num)[1]]
+
+
+def _allowed(den, factors):
+    """Whether every factor of a denominator is a non-zero number or one of ``factors``, up to a constant."""
+    for part in sp.Mul.make_args(den):
+        base = part.base if isinstance(part, sp.Pow) else part
+        if base.is_number:
+            if base == 0:
+                return False
+            continue
+        base = sp.expand(base)
+        if any(sp.cancel(base / f).is_number for f in factors):
+            continue
+        if not all(any(sp.cancel(g / f).is_number for f in factors) for g in _factors(base)):
+            return False
+    return True
+
+
+def decide(lhs, rhs, nonzero=()):
+    """Whether ``lhs = rhs`` identically, where each of the ``nonzero`` expressions does not vanish.
+
+    :func:`is_zero` of the difference, with one more check: every factor of every denominator
+    must be a factor of one of the ``nonzero`` expressions (the statement's hypotheses), so that
+    an identity that divides by ``b . b`` is not accepted unless ``b != 0`` is assumed.
+    """
+    factors = [f for e in nonzero for f in _factors(e)]
+    diff = lhs - rhs
+    for e in _entries(diff, "decide"):
+        num, den = _fraction(e)
+        if not _allowed(den, factors):
+            raise ValueError(f"a denominator of the statement, {sp.factor(den)}, is not among its hypotheses")
+        if sp.expand(num) != 0:
+            return False
+    return True
+
+
+#: The labels that :func:`establish` has established in this process, in order.
+ESTABLISHED = []
+
+
+def _nonzero_difference(d, nonzero):
+    """Whether ``d`` (a number, vector or matrix) is non-zero under the hypotheses ``nonzero``."""
+    entries = [sp.cancel(x) for x in _entries(d if isinstance(d, sp.MatrixBase) else sp.sympify(d), "establish")]
+    if all(x.is_number for x in entries):
+        return any(x != 0 for x in entries)
+    square = sp.cancel(sum(x**2 for x in entries))
+    return any((sp.cancel(square / e)).is_number and sp.cancel(square / e) > 0 for e in nonzero)
+
+
+def establish(label, lhs, rhs):
+    """Establish the registered statement ``label`` from the two sides a proof cell derived.
+
+    Checks that ``lhs`` and ``rhs`` are exactly the registered statement's sides (so a cell
+    cannot prove something else under the label), decides it exactly under the statement's
+    hypotheses (:func:`decide`), and records the label in :data:`ESTABLISHED` and, when the
+    environment names one, in the file ``$HORN_PROOF_RECORD`` (one JSON line a statement).  A
+    ``distinct`` statement is established when its invariant takes values at ``lhs`` and
+    ``rhs`` whose difference is non-zero under the hypotheses (``Tr(R_- R^T) = -1`` against 3).
+    Raises AssertionError, naming the statement, when any of this fails.
+
+    >>> b, q, R = general_pose()
+    >>> establish("eq-6", skew(b) * b, sp.zeros(3, 1))
+    True
+    >>> establish("eq-6", skew(b) * b, b)
+    Traceback (most recent call last):
+    ...
+    AssertionError: eq-6: the right side is not the registered statement's
+    """
+    from .statements import statement
+    s = statement(label)
+    hyp = [e for _, e in s.nonzero]
+    for side, mine, theirs in (("left", lhs, s.lhs), ("right", rhs, s.rhs)):
+        if isinstance(theirs, sp.MatrixBase) != isinstance(mine, sp.MatrixBase) or (
+                isinstance(theirs, sp.MatrixBase) and mine.shape != theirs.shape):
+            raise AssertionError(f"{label}: the {side} side has the wrong shape for the registered statement")
+        if not decide(mine, theirs, [e for _, e in s.nonzero]):
+            raise AssertionError(f"{label}: the {side} side is not the registered statement's")
+    if s.kind == "equal":
+        if not decide(lhs, rhs, hyp):
+            raise AssertionError(f"{label} does not hold")
+    elif not _nonzero_difference(s.invariant(lhs) - s.invariant(rhs), hyp):
+        raise AssertionError(f"{label}: the two sides are not shown to be distinct")
+    ESTABLISHED.append(label)
+    record = os.environ.get("HORN_PROOF_RECORD")
+    if record:
+        with open(record, "a", encoding="utf-8") as out:
+            out.write(json.dumps({"label": label}) + "\n")
     return True
 
 

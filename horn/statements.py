@@ -1,0 +1,186 @@
+"""The paper's statements, each written once as exact sympy objects with its hypotheses (needs sympy).
+
+Every numbered equation of the note (1-29) and every claim it makes in words is registered here
+under the label of the theorem box that states it (``eq-12``; ``claim-two``), with parts after a
+slash where a box states several facts (``eq-28/trace``).  A statement is an identity
+``lhs = rhs`` that holds for every baseline ``b`` and every rotation ``R = M(q)/(q . q)``, or a
+pair that is ``distinct``.  Its hypotheses name the expressions that must not vanish: a
+statement may divide by ``b . b`` only when it says ``b != 0``.
+
+A proof cell of the book ends by calling :func:`horn.symbolic.establish` with its label and the
+two sides it derived.  That checks that they are the registered statement, decides it exactly,
+checks every denominator against the hypotheses, and records it; the proof ledger lists what
+execution so established.
+"""
+from functools import lru_cache
+from typing import NamedTuple
+
+import sympy as sp
+
+from . import symbolic as hs
+
+
+class Statement(NamedTuple):
+    """One registered statement: ``lhs = rhs`` (kind ``equal``) or ``lhs != rhs`` (kind ``distinct``)."""
+
+    label: str
+    lhs: object
+    rhs: object
+    nonzero: tuple
+    """``(reason, expression)`` pairs: the hypotheses, each an expression that does not vanish."""
+    kind: str = "equal"
+    invariant: object = None
+    """For ``distinct``: a function whose values at ``lhs`` and ``rhs`` differ by a non-zero constant."""
+
+    @property
+    def hypotheses(self):
+        return [reason for reason, _ in self.nonzero]
+
+
+def _trace_against(R):
+    return lambda M: (M * R.T).trace()
+
+
+@lru_cache(maxsize=None)
+def registry():
+    """``{label: Statement}`` for every statement of the paper, in the book's order."""
+    b, q, R, B, E = hs.general_essential()
+    bb = b.dot(b)
+    qq = sum(c**2 for c in q)
+    I3 = sp.eye(3)
+    Z3 = sp.zeros(3, 3)
+    l, r, p, v, w, u = (hs.vector(n) for n in "lrpvwu")
+    alpha, beta, lam = sp.symbols("alpha beta lambda", real=True)
+    e1, e2, e3 = (E[:, i] for i in range(3))
+    r1, r2, r3 = (R[:, i] for i in range(3))
+    C = hs.cofactors(E)                     # the cofactor matrix; the paper's Cofactors(E) is C^T
+    cof = C.T
+    EEt = E * E.T
+    bbT = b * b.T
+    R_minus = hs.reduced((C + B * E) / bb)   # cancel keeps the 1/(b . b): C + B E = (2 b b^T - (b . b) I) R
+    F = (2 * bbT - bb * I3) / bb
+    G = sp.Matrix(3, 3, sp.symbols("g0:9", real=True))
+    g1, g2, g3 = (G[:, i] for i in range(3))
+    rot = ("q != 0: R = M(q)/(q . q)", qq)
+    b_nonzero = ("b != 0", bb)
+    n = l.cross(p)                           # p plays r' = R r, a general vector
+    rp = R * r
+    out = {}
+
+    def add(label, lhs, rhs, *nonzero, **extra):
+        out[label] = Statement(label, lhs, rhs, (rot,) + nonzero, **extra)
+
+    # Coplanarity (eqs 1-5) and the rotation lemma.
+    add("lemma-rotation", R * R.T, I3)
+    add("lemma-rotation/det", hs.det(R), sp.Integer(1))
+    add("eq-1", (b.cross(p).dot(n) / n.dot(n)) * l - b - (b.cross(l).dot(n) / n.dot(n)) * p,
+        l.dot(b.cross(p)) / n.dot(n) * n, ("l and r' not parallel", n.dot(n)))
+    add("eq-2", (b + beta * rp).dot(b.cross(rp)), sp.Integer(0))       # alpha [l b r'] with alpha l = b + beta r'
+    add("eq-3", l.dot(b.cross(rp)), (R.T * l).dot((R.T * b).cross(r)))
+    add("eq-4", (l.T * B * R * r)[0], l.dot(b.cross(rp)))
+    add("eq-4/skew", B * p, b.cross(p))
+    add("eq-5", (l.T * E * r)[0], l.dot(b.cross(rp)))
+    # The essential matrix (eq 6) and its constraints.
+    add("eq-6", B * b, sp.zeros(3, 1))
+    add("eq-6/skew", B.T, -B)
+    add("claim-det", hs.det(E), sp.Integer(0))
+    add("claim-eigen", hs.det(lam * I3 - hs.reduced(EEt)), lam * (lam - bb) ** 2)
+    add("claim-eigen/vectors", EEt * sp.Matrix.hstack(b, b.cross(w)), sp.Matrix.hstack(sp.zeros(3, 1), bb * b.cross(w)))
+    add("claim-cubic", 2 * EEt * E - EEt.trace() * E, Z3)
+    # The baseline (eqs 7-13).
+    add("eq-7", EEt, -B**2)
+    add("eq-8", B**2 * v, b * b.dot(v) - bb * v)
+    add("eq-9", B**2, bbT - bb * I3)
+    add("eq-10", (B**2).trace(), -2 * bb)
+    add("eq-11", bbT, B**2 - sp.Rational(1, 2) * (B**2).trace() * I3)
+    add("eq-12", bbT, sp.Rational(1, 2) * EEt.trace() * I3 - EEt)
+    M = sp.Rational(1, 2) * EEt.trace() * I3 - EEt
+    for i in range(3):
+        m = M[i, :].T
+        add(f"eq-13/row{i + 1}", m * m.T / M[i, i], bbT, (f"b{i + 1} != 0", b[i] ** 2))
+    # The baseline from columns (eqs 14-18).
+    add("eq-14", E, sp.Matrix.hstack(b.cross(r1), b.cross(r2), b.cross(r3)))
+    add("eq-15", e1.cross(e2), r3.dot(b) * b)
+    add("eq-16", sp.Matrix.hstack(e2.cross(e3), e3.cross(e1)), sp.Matrix.hstack(r1.dot(b) * b, r2.dot(b) * b))
+    add("eq-17", sum((b.cross(ri)).dot(b.cross(ri)) for ri in (r1, r2, r3)), 2 * bb)
+    half = hs.reduced(sp.Rational(1, 2) * EEt.trace())            # exact normal forms keep it small
+    for k, c in enumerate((e2.cross(e3), e3.cross(e1), e1.cross(e2)), start=1):
+        c = hs.reduced(c)
+        add(f"eq-18/pair{k}", c * c.T * half / c.dot(c), bbT, (f"the cross product of pair {k} != 0", c.dot(c)))
+    # The orientation (eqs 19-24).
+    add("eq-19", sp.Matrix.hstack(g2.cross(g3), g3.cross(g1), g1.cross(g2)), G.cofactor_matrix())
+    add("eq-19/adjugate", sp.Matrix.hstack(g2.cross(g3), g3.cross(g1), g1.cross(g2)).T, G.adjugate())
+    add("eq-20", cof, sp.Matrix.hstack(r1.dot(b) * b, r2.dot(b) * b, r3.dot(b) * b).T)
+    add("eq-21", cof, (b * (R.T * b).T).T)
+    add("eq-22", cof, (bbT * R).T)
+    add("eq-23", B * E, bbT * R - bb * R)
+    add("eq-24", bb * R, cof.T - B * E)
+    # The relationship between the solutions (eqs 25-29, section 2.4).
+    add("eq-25", -B * R_minus, E, b_nonzero)
+    add("eq-25/rotation", R_minus * R_minus.T, I3, b_nonzero)
+    add("eq-25/det", hs.det(R_minus), sp.Integer(1), b_nonzero)
+    add("eq-26", bb * R_minus, bbT * R - bb * R + bbT * R, b_nonzero)
+    add("eq-27", bb * R_minus, (2 * bbT - bb * I3) * R, b_nonzero)
+    add("eq-28", F, sp.cos(sp.pi) * I3 + sp.sin(sp.pi) * B + (1 - sp.cos(sp.pi)) * bbT / bb, b_nonzero)
+    add("eq-28/orthonormal", F * F.T, I3, b_nonzero)
+    add("eq-28/symmetric", F.T, F, b_nonzero)
+    add("eq-28/det", hs.det(F), sp.Integer(1), b_nonzero)
+    add("eq-28/axis", F * b, b, b_nonzero)
+    add("eq-28/trace", F.trace(), sp.Integer(-1), b_nonzero)
+    add("eq-29", R_minus, F * R, b_nonzero)
+    add("eq-29/back", R, F * R_minus, b_nonzero)
+    add("eq-29/distinct", R_minus, R, b_nonzero, kind="distinct", invariant=_trace_against(R))
+    add("claim-minus-E", -B * R, -E)
+    add("claim-minus-E/b", B * R_minus, -E, b_nonzero)
+    # Exactly two decompositions: E alone fixes b b^T (eq 12), and E with +-b fixes R (eq 24).
+    X = sp.Matrix(3, 3, sp.symbols("x0:9", real=True))                # any matrix
+    c = hs.vector("c")
+    outer_of = lambda M: sp.Rational(1, 2) * (M * M.T).trace() * sp.eye(3) - M * M.T
+    rotation_of = lambda M, s: (hs.cofactors(M) - hs.skew(s) * M) / s.dot(s)
+    add("claim-two/outer", outer_of(X).subs(dict(zip(X, E))), bbT)
+    add("claim-two/rotation", rotation_of(X, c).subs(dict(zip(X, E))).subs(dict(zip(c, b))), R, b_nonzero)
+    add("claim-two/other", rotation_of(X, c).subs(dict(zip(X, E))).subs(dict(zip(c, -b))), F * R, b_nonzero)
+    add("claim-two/distinct", b, -b, b_nonzero, kind="distinct", invariant=lambda x: x)
+    # Section 2.5: of the four combinations exactly one puts a point in front of both cameras.
+    depth_l = lambda s, ray_l, ray_r: s.cross(ray_r).dot(ray_l.cross(ray_r)) / ray_l.cross(ray_r).dot(ray_l.cross(ray_r))
+    depth_r = lambda s, ray_l, ray_r: s.cross(ray_l).dot(ray_l.cross(ray_r)) / ray_l.cross(ray_r).dot(ray_l.cross(ray_r))
+    l_meets = (b + beta * p) / alpha                                  # the rays meet: alpha l = b + beta r'
+    Fp = F * p                                                        # r' under R_- = F R_+
+    k = bb / (bb + 2 * beta * b.dot(p))
+    meets = (("alpha != 0", alpha), b_nonzero, ("l and r' not parallel", l_meets.cross(p).dot(l_meets.cross(p))),
+             ("l and F r' not parallel", l_meets.cross(Fp).dot(l_meets.cross(Fp))),
+             ("b . b + 2 beta b . r' != 0", bb + 2 * beta * b.dot(p)))
+    add("claim-positive/plus", sp.Matrix([depth_l(b, l_meets, p), depth_r(b, l_meets, p)]), sp.Matrix([alpha, beta]), *meets)
+    add("claim-positive/reversed", sp.Matrix([depth_l(-b, l_meets, p), depth_r(-b, l_meets, p)]), sp.Matrix([-alpha, -beta]), *meets)
+    add("claim-positive/twisted", sp.Matrix([depth_l(b, l_meets, Fp), depth_r(b, l_meets, Fp)]), sp.Matrix([k * alpha, -k * beta]), *meets)
+    # The SVD method.
+    a = hs.vector("a")
+    pq = sp.symbols("p0:4", real=True)
+    U = hs.rotation(pq)
+    Wq = sp.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
+    D = sp.diag(1, 1, 0)
+    svd = (("p != 0: U = M(p)/(p . p)", sum(x**2 for x in pq)),)
+    add("claim-svd", hs.skew(U * a), U * hs.skew(a) * U.T, *svd)
+    add("claim-svd/W", hs.skew(sp.Matrix([0, 0, 1])), Wq * D)
+    add("claim-svd/WDWt", Wq * D * Wq.T, D)
+    add("claim-svd/WDW", Wq * D * Wq, -D)
+    # The nearest essential matrix, for fixed singular vectors (the chapter on noisy E).
+    s_, s1, s2, s3 = sp.symbols("s s1 s2 s3", real=True)
+    dist2 = (s1 - s_) ** 2 + (s2 - s_) ** 2 + s3**2
+    add("claim-nearest", sp.diff(dist2, s_).subs(s_, (s1 + s2) / 2), sp.Integer(0))
+    add("claim-nearest/minimum", sp.diff(dist2, s_, 2), sp.Integer(4))
+    return out
+
+
+def statement(label):
+    """The registered statement ``label``; a KeyError names the labels that exist."""
+    found = registry()
+    if label not in found:
+        raise KeyError(f"no statement {label!r} is registered; the labels are {', '.join(found)}")
+    return found[label]
+
+
+def equation_of(label):
+    """The paper's equation number of a label (``eq-28/trace`` -> 28), or None for a claim."""
+    head = label.split("/")[0]
+    return int(head[3:]) if head.startswith("eq-") else None
