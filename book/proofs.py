@@ -1,38 +1,111 @@
-"""Where each equation of the paper is proved, paired with ``horn``, and tested.
+"""What the book's proof cells establish when they run, equation by equation.
 
-The book's notebooks tag their cells: ``proof`` with ``eq-N`` for a cell that proves equation N
-symbolically, ``pairing`` with ``eq-N`` for a cell that checks the ``horn`` function implementing
-it.  This module reads those tags; the proof ledger page and ``tests/test_proofs.py`` both use it.
+Every statement of the paper is registered once in :mod:`horn.statements`.  A proof cell ends by
+calling :func:`horn.symbolic.establish`, which decides the statement and, when the environment
+names a file in ``HORN_PROOF_RECORD``, writes its label there.  :func:`established` executes the
+chapters with such a file and reads what each one established; the proof ledger page and
+``tests/test_proofs.py`` are built from that, never from cell tags alone.  The result is cached
+under ``_build/`` by a hash of every notebook's code and of ``horn/``'s symbolic modules, so it is
+recomputed whenever anything a proof runs changes.
 """
 import ast
+import hashlib
 import json
+import os
 import re
+import sys
+import tempfile
 from pathlib import Path
 
+import nbformat
+
 BOOK = Path(__file__).resolve().parent
-TESTS = BOOK.parent / "tests"
+ROOT = BOOK.parent
+TESTS = ROOT / "tests"
+CACHE = ROOT / "_build" / "proof-record.json"
 EQUATIONS = range(1, 30)
-_EQ_TAG = re.compile(r"eq-(\d+)")
 #: Set-up helpers that pairing cells call to make data; they implement no equation.
 SETUP = {"random_essential", "random_rotation", "synthetic_scene", "rotation_from_quaternion"}
+#: The kernel of :mod:`horn._kernel` that computes an equation when ``horn.decompose`` runs; the
+#: functions of the pairing cells are the readable versions the chapters explain.
+KERNELS = {12: "baseline", 13: "baseline", 19: "decompose", 24: "decompose", 25: "decompose"}
+_EQ_TAG = re.compile(r"(?:eq|claim|lemma)-[\w-]+")
 
 
-def cells(kind):
+def cells(kind, notebooks=None):
     """``(notebook stem, cell number, source, tags)`` of every code cell tagged ``kind``, in book order."""
-    for path in sorted(BOOK.glob("*.ipynb")):
+    for path in notebooks or sorted(BOOK.glob("*.ipynb")):
         number = 0
-        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+        for cell in json.loads(Path(path).read_text(encoding="utf-8"))["cells"]:
             if cell["cell_type"] != "code":
                 continue
             number += 1
             tags = cell.get("metadata", {}).get("tags", [])
             if kind in tags:
-                yield path.stem, number, "".join(cell["source"]), tags
+                yield Path(path).stem, number, "".join(cell["source"]), tags
+
+
+def labels_of(tags):
+    """The statement labels named by a cell's tags (``eq-12``, ``claim-two``)."""
+    return [t for t in tags if _EQ_TAG.fullmatch(t)]
 
 
 def equations(tags):
     """The equation numbers named by ``eq-N`` tags."""
-    return {int(m.group(1)) for t in tags for m in [_EQ_TAG.fullmatch(t)] if m}
+    return {int(t[3:]) for t in labels_of(tags) if t[3:].isdigit()}
+
+
+def _key(notebooks):
+    digest = hashlib.sha256()
+    for path in notebooks:
+        for cell in json.loads(Path(path).read_text(encoding="utf-8"))["cells"]:
+            if cell["cell_type"] == "code":
+                digest.update("".join(cell["source"]).encode())
+    for name in ("symbolic.py", "statements.py"):
+        digest.update((ROOT / "horn" / name).read_bytes())
+    return digest.hexdigest()
+
+
+def execute_proofs(notebooks):
+    """``{notebook stem: [labels]}``: what each notebook's proof cells establish, by running it."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    from execute_notebooks import executed
+    found = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in notebooks:
+            record = Path(tmp, Path(path).stem + ".jsonl")
+            record.touch()
+            os.environ["HORN_PROOF_RECORD"] = str(record)
+            try:
+                executed(nbformat.read(path, as_version=4), path)
+            finally:
+                del os.environ["HORN_PROOF_RECORD"]
+            found[Path(path).stem] = [json.loads(line)["label"] for line in record.read_text().splitlines()]
+    return found
+
+
+def proof_notebooks():
+    """The chapters with a proof cell."""
+    return [p for p in sorted(BOOK.glob("*.ipynb")) if any(True for _ in cells("proof", [p]))]
+
+
+def established():
+    """``{label: [notebook stems]}`` for every statement that executing the chapters established."""
+    notebooks = proof_notebooks()
+    key = _key(notebooks)
+    if CACHE.exists():
+        cached = json.loads(CACHE.read_text())
+        if cached.get("key") == key:
+            return cached["labels"]
+    labels = {}
+    for stem, found in execute_proofs(notebooks).items():
+        for label in found:
+            labels.setdefault(label, [])
+            if stem not in labels[label]:
+                labels[label].append(stem)
+    CACHE.parent.mkdir(parents=True, exist_ok=True)
+    CACHE.write_text(json.dumps({"key": key, "labels": labels}, indent=1))
+    return labels
 
 
 def horn_functions(source):
@@ -54,51 +127,55 @@ def tests_calling(names):
     return found
 
 
-#: The kernel of :mod:`horn._kernel` that computes an equation when ``horn.decompose`` runs; the
-#: functions of the pairing cells are the readable versions the chapters explain.
-KERNELS = {12: "baseline", 13: "baseline", 19: "decompose", 24: "decompose", 25: "decompose"}
-_BOX = re.compile(r"```\{prf:\w+\} (Eqs? [^\n]*)\n:label: (eq-\d+)")
-
-
-def theorem_labels():
-    """``{N: label}``: the theorem box that states equation N (``Eqs 21 and 22`` is one box)."""
-    found = {}
-    for path in sorted(BOOK.glob("*.ipynb")):
-        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
-            for title, label in _BOX.findall("".join(cell["source"])):
-                head = re.match(r"Eqs? ([\d ,and–-]+)", title).group(1)
-                for n in map(int, re.findall(r"\d+", head)):
-                    found.setdefault(n, label)
-    return found
-
-
-def ledger():
-    """One row per equation: chapter, theorem box, proof cells, horn functions, kernel and tests."""
-    proofs, pairings = list(cells("proof")), list(cells("pairing"))
-    labels = theorem_labels()
+def ledger(done=None):
+    """One row per equation and per named claim: what execution established, where, and what checks it."""
+    from horn.statements import equation_of, registry
+    done = established() if done is None else done
+    registered = list(registry())
+    pairings = list(cells("pairing"))
+    groups = {}
+    for label in registered:
+        n = equation_of(label)
+        groups.setdefault(n if n is not None else label.split("/")[0], []).append(label)
     rows = []
-    for n in EQUATIONS:
-        proved = [(stem, k) for stem, k, src, tags in proofs if n in equations(tags) and "assert" in src]
-        paired = [f for stem, k, src, tags in pairings if n in equations(tags) for f in horn_functions(src)]
+    for key, parts in groups.items():
+        box = f"eq-{key}" if isinstance(key, int) else key
+        proved = [p for p in parts if p in done]
+        missing = [p for p in parts if p not in done]
+        where = list(dict.fromkeys(stem for p in proved for stem in done[p]))
+        tag = {key} if isinstance(key, int) else set()
+        paired = [f for _, _, src, tags in pairings
+                  if (tag & equations(tags)) or box in tags for f in horn_functions(src)]
         paired = list(dict.fromkeys(paired))
-        rows.append({"eq": n, "chapter": proved[0][0] if proved else None, "label": labels.get(n),
-                     "proofs": proved, "functions": paired, "kernel": KERNELS.get(n),
+        rows.append({"eq": key if isinstance(key, int) else None, "label": box, "parts": parts,
+                     "proved": proved, "missing": missing, "chapters": where, "functions": paired,
+                     "kernel": KERNELS.get(key) if isinstance(key, int) else None,
                      "tests": tests_calling(paired)})
     return rows
 
 
+def _box(label):
+    """The theorem box of a label: eqs 22 and 27 share the boxes of 21 and 26."""
+    return {"eq-22": "eq-21", "eq-27": "eq-26"}.get(label, label)
+
+
 def markdown(rows, tests_shown=2):
-    """The ledger as a MyST table of links: theorem, chapter, functions, kernel and tests."""
-    out = ["| eq | proved in | `horn` | kernel | tests |", "|---|---|---|---|---|"]
+    """The ledger as a MyST table of links: statement, chapter, functions, kernel and tests."""
+    out = ["| statement | established in | `horn` | kernel | tests |", "|---|---|---|---|---|"]
     for row in rows:
-        eq = f"{{prf:ref}}`{row['eq']} <{row['label']}>`" if row["label"] else f"{row['eq']} **no theorem box**"
-        chapter = f"{{doc}}`{row['chapter']}`" if row["chapter"] and row["proofs"] else "**missing**"
-        funcs = ", ".join(f"{{py:func}}`horn.{f}`" for f in row["functions"]) or "**missing**"
-        kernel = f"{{py:func}}`{row['kernel']} <horn._kernel.{row['kernel']}>`" if row["kernel"] else "(none)"
+        name = str(row["eq"]) if row["eq"] is not None else row["label"]
+        shown_name = f"{{prf:ref}}`{name} <{_box(row['label'])}>`"
+        if row["missing"]:
+            where = "**not established: " + ", ".join(f"`{m}`" for m in row["missing"]) + "**"
+        else:
+            parts = f" ({len(row['parts'])} parts)" if len(row["parts"]) > 1 else ""
+            where = ", ".join(f"{{doc}}`{c}`" for c in row["chapters"]) + parts
+        funcs = ", ".join(f"{{py:func}}`horn.{f}`" for f in row["functions"]) or "—"
+        kernel = f"{{py:func}}`{row['kernel']} <horn._kernel.{row['kernel']}>`" if row["kernel"] else "—"
         tests = row["tests"][:tests_shown]
         more = f" and {len(row['tests']) - tests_shown} more" if len(row["tests"]) > tests_shown else ""
-        shown = "<br>".join(_test_link(t) for t in tests) + more if tests else "**missing**"
-        out.append(f"| {eq} | {chapter} | {funcs} | {kernel} | {shown} |")
+        shown = "<br>".join(_test_link(t) for t in tests) + more if tests else "—"
+        out.append(f"| {shown_name} | {where} | {funcs} | {kernel} | {shown} |")
     return "\n".join(out)
 
 
