@@ -231,6 +231,24 @@ def _nonzero_difference(d, nonzero):
     return any((sp.cancel(square / e)).is_number and sp.cancel(square / e) > 0 for e in nonzero)
 
 
+def covered(statement):
+    """Raise unless every denominator of a registered statement's two sides is covered by its hypotheses.
+
+    Checked on each side separately, so that a division by ``b . b`` that cancels in the
+    difference of the sides still needs ``b != 0``.
+    """
+    factors = [f for _, e in statement.nonzero for f in _factors(e)]
+    for side in (statement.lhs, statement.rhs):
+        for e in _entries(side if isinstance(side, sp.MatrixBase) else sp.sympify(side), "establish"):
+            _, den = _fraction(e)
+            if not _allowed(den, factors):
+                raise ValueError(f"{statement.label} divides by {sp.factor(den)}, which its hypotheses "
+                                 f"({', '.join(statement.hypotheses)}) do not say is non-zero")
+
+
+_COVERED = set()
+
+
 def establish(label, lhs, rhs):
     """Establish the registered statement ``label`` from the two sides a proof cell derived.
 
@@ -252,6 +270,9 @@ def establish(label, lhs, rhs):
     """
     from .statements import statement
     s = statement(label)
+    if label not in _COVERED:
+        covered(s)
+        _COVERED.add(label)
     hyp = [e for _, e in s.nonzero]
     for side, mine, theirs in (("left", lhs, s.lhs), ("right", rhs, s.rhs)):
         if isinstance(theirs, sp.MatrixBase) != isinstance(mine, sp.MatrixBase) or (

@@ -93,6 +93,18 @@ def test_establish_refuses_another_statement_under_the_label():
         hs.establish("eq-9", sp.zeros(3, 3), sp.zeros(3, 3))
 
 
+@pytest.mark.parametrize("label", list(REGISTRY))
+def test_every_statement_states_the_hypotheses_its_denominators_need(label):
+    hs.covered(REGISTRY[label])
+
+
+def test_a_statement_that_divides_by_b_dot_b_needs_b_nonzero():
+    s = REGISTRY["eq-29"]
+    bare = s._replace(nonzero=tuple(h for h in s.nonzero if h[0] != "b != 0"))
+    with pytest.raises(ValueError, match="do not say is non-zero"):
+        hs.covered(bare)
+
+
 def test_decide_refuses_a_denominator_outside_the_hypotheses():
     b, q, R, B, E = hs.general_essential()
     bb = b.dot(b)
