@@ -127,6 +127,7 @@ def registry():
     add("eq-28/det", hs.det(F), sp.Integer(1), b_nonzero)
     add("eq-28/axis", F * b, b, b_nonzero)
     add("eq-28/trace", F.trace(), sp.Integer(-1), b_nonzero)
+    add("eq-28/not-identity", F, I3, b_nonzero, kind="distinct", invariant=lambda M: M.trace())
     add("eq-29", R_minus, F * R, b_nonzero)
     add("eq-29/back", R, F * R_minus, b_nonzero)
     add("eq-29/distinct", R_minus, R, b_nonzero, kind="distinct", invariant=_trace_against(R))
