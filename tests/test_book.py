@@ -37,6 +37,15 @@ def test_notebooks_are_executed_in_order_with_python3_and_no_errors():
                 assert out["output_type"] != "error", path.name
 
 
+def test_notebooks_store_no_stderr():
+    # Warnings differ between machines and runs (a kernel's start-up notice, a library's
+    # deprecation): a stored one breaks nbval elsewhere, and a reader should not see it.
+    for path in BOOK.glob("*.ipynb"):
+        for cell in json.loads(path.read_text())["cells"]:
+            for out in cell.get("outputs", []):
+                assert out.get("name") != "stderr", f"{path.name}: {''.join(out.get('text', ''))[:120]}"
+
+
 def test_notebooks_show_no_absolute_paths():
     pattern = re.compile(r"(?<![\w.])/(?:work|tmp|root|home|usr|opt)/[\w./-]+")
     for path in BOOK.glob("*.ipynb"):

@@ -8,6 +8,7 @@ its own folder as the working directory, no timing metadata is recorded, and a
 notebook whose cell raises stops the run, so what is committed is what nbval checks.
 """
 import os
+import subprocess
 import sys
 from pathlib import Path
 
@@ -15,13 +16,17 @@ import nbformat
 from nbclient import NotebookClient
 
 
-def executed(nb, path):
-    """``nb`` (read from ``path``) executed top to bottom, in place, without timing metadata."""
+def executed(nb, path, quiet=False):
+    """``nb`` (read from ``path``) executed top to bottom, in place, without timing metadata.
+
+    ``quiet``: the kernel's own stderr (its start-up warnings) goes nowhere, so that a notebook
+    that executes others, as the proof ledger does, shows nothing of it in its outputs.
+    """
     os.environ.setdefault("PYTHONHASHSEED", "0")
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     client = NotebookClient(nb, kernel_name="python3", timeout=900, record_timing=False,
                             resources={"metadata": {"path": str(Path(path).parent)}})
-    client.execute()
+    client.execute(**({"stderr": subprocess.DEVNULL} if quiet else {}))
     for cell in nb.cells:
         cell.metadata.pop("execution", None)
     return nb
