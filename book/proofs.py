@@ -77,7 +77,7 @@ def execute_proofs(notebooks):
             record.touch()
             os.environ["HORN_PROOF_RECORD"] = str(record)
             try:
-                executed(nbformat.read(path, as_version=4), path, quiet=True)
+                executed(nbformat.read(path, as_version=4), path, quiet=True, allow_errors=True)
             finally:
                 del os.environ["HORN_PROOF_RECORD"]
             found[Path(path).stem] = [json.loads(line)["label"] for line in record.read_text().splitlines()]

@@ -89,8 +89,10 @@ def _tampered(tmp_path, stem, label, replacement):
         copy.unlink()
 
 
-def test_a_proof_of_eq_29_replaced_by_assert_true_leaves_eq_29_unestablished(tmp_path):
-    got = _tampered(tmp_path, "solutions", "eq-29", "assert True  # hs.is_zero(R_minus - F * R)")
+@pytest.mark.parametrize("replacement", ["assert True  # hs.is_zero(R_minus - F * R)", "assert hs.is_zero(0)"],
+                         ids=["assert-true", "is-zero-of-a-python-zero"])
+def test_a_tampered_proof_of_eq_29_leaves_eq_29_unestablished(tmp_path, replacement):
+    got = _tampered(tmp_path, "solutions", "eq-29", replacement)
     assert "eq-25" in got and not any(label.startswith("eq-29") for label in got)
     missing = [r for r in proofs.ledger({label: ["solutions"] for label in got}) if r["eq"] == 29][0]["missing"]
     assert missing == ["eq-29", "eq-29/back", "eq-29/distinct"]

@@ -16,15 +16,17 @@ import nbformat
 from nbclient import NotebookClient
 
 
-def executed(nb, path, quiet=False):
+def executed(nb, path, quiet=False, allow_errors=False):
     """``nb`` (read from ``path``) executed top to bottom, in place, without timing metadata.
 
     ``quiet``: the kernel's own stderr (its start-up warnings) goes nowhere, so that a notebook
     that executes others, as the proof ledger does, shows nothing of it in its outputs.
+    ``allow_errors``: a cell that raises does not stop the run (the proofs' record then simply
+    lacks what that cell would have established).
     """
     os.environ.setdefault("PYTHONHASHSEED", "0")
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
-    client = NotebookClient(nb, kernel_name="python3", timeout=900, record_timing=False,
+    client = NotebookClient(nb, kernel_name="python3", timeout=900, record_timing=False, allow_errors=allow_errors,
                             resources={"metadata": {"path": str(Path(path).parent)}})
     client.execute(**({"stderr": subprocess.DEVNULL} if quiet else {}))
     for cell in nb.cells:
