@@ -166,7 +166,7 @@ def markdown(rows, tests_shown=2):
         name = str(row["eq"]) if row["eq"] is not None else row["label"]
         shown_name = f"{{prf:ref}}`{name} <{_box(row['label'])}>`"
         if row["missing"]:
-            where = "**not established: " + ", ".join(f"`{m}`" for m in row["missing"]) + "**"
+            where = "**unestablished: " + ", ".join(f"`{m}`" for m in row["missing"]) + "**"
         else:
             parts = f" ({len(row['parts'])} parts)" if len(row["parts"]) > 1 else ""
             where = ", ".join(f"{{doc}}`{c}`" for c in row["chapters"]) + parts

@@ -178,4 +178,4 @@ def test_proof_ledger_lists_every_equation(edition, browser, servers):
     context.close()
     rows = [int(x) for x in seen["ledger"] if x.isdigit()]
     assert sorted(rows) == list(range(1, 30))
-    assert "not established" not in seen["text"], "the ledger shows a statement that execution did not establish"
+    assert "unestablished" not in seen["text"], "the ledger shows a statement that execution did not establish"

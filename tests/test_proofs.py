@@ -65,7 +65,7 @@ def test_the_ledger_page_shows_what_execution_established(done):
     shown = "".join("".join(out.get("data", {}).get("text/markdown", ""))
                     for cell in nb.cells for out in cell.get("outputs", []))
     assert shown == proofs.markdown(proofs.ledger(done)), "the ledger page is stale: run make notebooks"
-    assert "not established" not in shown
+    assert "unestablished" not in shown
     for n in proofs.EQUATIONS:
         assert f"\n| {{prf:ref}}`{n} <eq-" in shown, f"eq {n} has no row linking to its theorem box"
 
