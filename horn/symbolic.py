@@ -200,6 +200,16 @@ def _allowed(den, factors):
     return True
 
 
+def _hypothesis_factors(nonzero):
+    """The irreducible factors of the expressions a statement assumes non-zero."""
+    return [f for e in nonzero for f in _factors(e)]
+
+
+def _check_denominator(den, factors, what):
+    if not _allowed(den, factors):
+        raise ValueError(what.format(sp.factor(den)))
+
+
 def decide(lhs, rhs, nonzero=()):
     """Whether ``lhs = rhs`` identically, where each of the ``nonzero`` expressions does not vanish.
 
@@ -207,12 +217,10 @@ def decide(lhs, rhs, nonzero=()):
     must be a factor of one of the ``nonzero`` expressions (the statement's hypotheses), so that
     an identity that divides by ``b . b`` is not accepted unless ``b != 0`` is assumed.
     """
-    factors = [f for e in nonzero for f in _factors(e)]
-    diff = lhs - rhs
-    for e in _entries(diff, "decide"):
+    factors = _hypothesis_factors(nonzero)
+    for e in _entries(lhs - rhs, "decide"):
         num, den = _fraction(e)
-        if not _allowed(den, factors):
-            raise ValueError(f"a denominator of the statement, {sp.factor(den)}, is not among its hypotheses")
+        _check_denominator(den, factors, "a denominator of the statement, {}, is not among its hypotheses")
         if sp.expand(num) != 0:
             return False
     return True
@@ -237,13 +245,12 @@ def covered(statement):
     Checked on each side separately, so that a division by ``b . b`` that cancels in the
     difference of the sides still needs ``b != 0``.
     """
-    factors = [f for _, e in statement.nonzero for f in _factors(e)]
+    factors = _hypothesis_factors(e for _, e in statement.nonzero)
+    what = (f"{statement.label} divides by {{}}, which its hypotheses "
+            f"({', '.join(statement.hypotheses)}) do not say is non-zero")
     for side in (statement.lhs, statement.rhs):
         for e in _entries(side if isinstance(side, sp.MatrixBase) else sp.sympify(side), "establish"):
-            _, den = _fraction(e)
-            if not _allowed(den, factors):
-                raise ValueError(f"{statement.label} divides by {sp.factor(den)}, which its hypotheses "
-                                 f"({', '.join(statement.hypotheses)}) do not say is non-zero")
+            _check_denominator(_fraction(e)[1], factors, what)
 
 
 _COVERED = set()
@@ -278,7 +285,7 @@ def establish(label, lhs, rhs):
         if isinstance(theirs, sp.MatrixBase) != isinstance(mine, sp.MatrixBase) or (
                 isinstance(theirs, sp.MatrixBase) and mine.shape != theirs.shape):
             raise AssertionError(f"{label}: the {side} side has the wrong shape for the registered statement")
-        if not decide(mine, theirs, [e for _, e in s.nonzero]):
+        if not decide(mine, theirs, hyp):
             raise AssertionError(f"{label}: the {side} side is not the registered statement's")
     if s.kind == "equal":
         if not decide(lhs, rhs, hyp):
