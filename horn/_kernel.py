@@ -1,14 +1,19 @@
-"""The batched kernels behind :func:`horn.decompose` and :func:`horn.essential_residual`.
+"""The formulas of the paper written out entry by entry: the kernel path behind :func:`horn.decompose`.
 
 A stack of ``N`` matrices is held as nine contiguous arrays ``x[k]`` of length ``N``, entry
-``E[i, j]`` at ``k = 3 i + j``, and every formula of the paper is written out on them with
-elementwise arithmetic.  That is much faster than small-matrix products on an ``(N, 3, 3)``
-array, and each member is still computed by exactly the operations it would get on its own.
-The arrays must already be divided by each member's largest absolute entry.
+``E[i, j]`` at ``k = 3 i + j``, and a stack of vectors as three arrays.  Every formula is
+written on these with elementwise arithmetic only.  That is much faster than small-matrix
+products on an ``(N, 3, 3)`` array, and each member is computed by exactly the operations it
+would get on its own: a stack gives bit for bit what a loop over its members gives.
 
-The same functions also run on nine Python floats (``ops=SCALAR``), which is what a single
-matrix takes: the operations, and so the rounding, are exactly those of the batched path, at a
-fraction of numpy's per-call overhead.
+The same functions run on nine Python floats (``ops=SCALAR``), which is what a single matrix
+takes: the operations, and so the rounding, are those of the batched path, at a fraction of
+numpy's per-call overhead.  The arrays must already be scaled by a power of two so that the
+largest absolute entry of each member lies in [1/2, 1) (:func:`horn._validate.scaled_rows`);
+then nothing here overflows, and a finite non-zero member never divides by zero.
+
+This is the only implementation of the cross product, the column cross products, the
+determinant and the sign rule; :mod:`horn._elementwise` applies them to ``(..., 3)`` arrays.
 """
 import math
 
@@ -21,7 +26,6 @@ class _Vector:
     negate = staticmethod(np.logical_not)
     sqrt = staticmethod(np.sqrt)
     abs = staticmethod(np.abs)
-    zero = staticmethod(np.zeros_like)
 
 
 class _Scalar:
@@ -30,99 +34,134 @@ class _Scalar:
     negate = staticmethod(lambda a: not a)
     sqrt = staticmethod(math.sqrt)
     abs = staticmethod(abs)
-    zero = staticmethod(lambda like: 0.0)
 
 
 VECTOR, SCALAR = _Vector, _Scalar
 
 
-def to_rows(E):
-    """``(..., 3, 3)`` to nine contiguous rows ``(9, N)``, always a copy, and the leading shape."""
-    lead = E.shape[:-2]
-    return E.reshape(-1, 9).T.copy(), lead
-
-
-def scaled_rows(E):
-    """Rows of ``E``, each member divided by its largest absolute entry, and that entry.
-
-    The entry is NaN or inf exactly when the member has a NaN or infinite entry.
-    """
-    x, lead = to_rows(E)
-    if not x.shape[1]:
-        return x, np.zeros(0), lead
-    s = np.maximum(x.max(axis=0), -x.min(axis=0))   # max and min propagate NaN
-    with np.errstate(invalid="ignore"):
-        x /= np.where(s > 0, s, 1.0)
-    return x, s, lead
-
-
-def _cross(a, b):
+def cross(a, b):
+    """``a x b`` of two 3-sequences."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
+def dot(a, b):
+    """``a . b`` of two 3-sequences."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def columns(x):
+    """The columns ``e1, e2, e3`` of a matrix held as nine rows."""
+    return (x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])
+
+
+def column_crosses(x):
+    """``e2 x e3``, ``e3 x e1``, ``e1 x e2`` (eqs 15-16, 19): the rows of the adjugate, the columns of ``C``."""
+    e1, e2, e3 = columns(x)
+    return cross(e2, e3), cross(e3, e1), cross(e1, e2)
+
+
+def det(x, crosses=None):
+    """``e1 . (e2 x e3)``, from the column cross products when they are at hand."""
+    k1 = cross(columns(x)[1], columns(x)[2]) if crosses is None else crosses[0]
+    return dot(columns(x)[0], k1)
+
+
 def gram(x):
-    """The six distinct entries of E E^T, (m00, m11, m22, m01, m02, m12), shared by both kernels."""
+    """The six distinct entries of ``E E^T``, ``(m00, m11, m22, m01, m02, m12)``."""
     r0, r1, r2 = x[0:3], x[3:6], x[6:9]
-    d = lambda u, v: u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
-    return d(r0, r0), d(r1, r1), d(r2, r2), d(r0, r1), d(r0, r2), d(r1, r2)
+    return dot(r0, r0), dot(r1, r1), dot(r2, r2), dot(r0, r1), dot(r0, r2), dot(r1, r2)
 
 
-def residuals(x, g=None, ops=VECTOR):
-    """Scale-free residuals ``|det E| / |E|^3`` and ``|2 E E^T E - Tr(E E^T) E| / |E|^3``."""
-    m00, m11, m22, m01, m02, m12 = gram(x) if g is None else g
-    tr = m00 + m11 + m22
-    f3 = tr * ops.sqrt(tr)
-    c1, c2, c3 = (x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])
-    k1 = _cross(c2, c3)
-    det = c1[0] * k1[0] + c1[1] * k1[1] + c1[2] * k1[2]
-    M = ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22))
-    sq = ops.zero(tr)
-    for i in range(3):
-        for j in range(3):
-            v = M[i][0] * x[j]
-            v += M[i][1] * x[3 + j]
-            v += M[i][2] * x[6 + j]
-            v *= 2.0
-            v -= tr * x[3 * i + j]
-            v *= v
-            sq += v
-    return ops.abs(det) / f3, ops.sqrt(sq) / f3
-
-
-def baseline(x, g=None, ops=VECTOR):
-    """Eq 12 with the largest-diagonal rule of eq 13 and the sign rule: ``b`` (for E / s) as three rows."""
+def sign_rule(b, ops=VECTOR):
+    """Flip ``b`` so that its component of largest magnitude is positive; ties go to the lower index."""
     where = ops.where
-    m00, m11, m22, m01, m02, m12 = gram(x) if g is None else g
+    a0, a1, a2 = ops.abs(b[0]), ops.abs(b[1]), ops.abs(b[2])
+    lead = where(ops.both(a0 >= a1, a0 >= a2), b[0], where(a1 >= a2, b[1], b[2]))
+    s = where(lead < 0, -1.0, 1.0)
+    return b[0] * s, b[1] * s, b[2] * s
+
+
+def baseline(g, ops=VECTOR):
+    """Eq 12 with the largest-diagonal rule of eq 13, then the sign rule: ``b`` as three rows.
+
+    Only the Gram entries ``g`` are needed.  ``b b^T = N = 1/2 Tr(E E^T) I - E E^T``; the row of
+    ``N`` with the largest diagonal element ``N_kk`` divided by ``sqrt(N_kk)`` is ``b``.
+    """
+    where = ops.where
+    m00, m11, m22, m01, m02, m12 = g
     half = 0.5 * (m00 + m11 + m22)
-    d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of b b^T
+    d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of N
     pick0 = ops.both(d0 >= d1, d0 >= d2)                      # argmax, ties to the lower index
     pick1 = ops.both(ops.negate(pick0), d1 >= d2)
     row = (where(pick0, d0, where(pick1, -m01, -m02)),
            where(pick0, -m01, where(pick1, d1, -m12)),
            where(pick0, -m02, where(pick1, -m12, d2)))
     root = ops.sqrt(where(pick0, d0, where(pick1, d1, d2)))
-    b = [row[0] / root, row[1] / root, row[2] / root]
-    a0, a1, a2 = ops.abs(b[0]), ops.abs(b[1]), ops.abs(b[2])   # the sign rule: largest component positive
-    lead = where(ops.both(a0 >= a1, a0 >= a2), b[0], where(a1 >= a2, b[1], b[2]))
-    flip = where(lead < 0, -1.0, 1.0)
-    return b[0] * flip, b[1] * flip, b[2] * flip
+    return sign_rule((row[0] / root, row[1] / root, row[2] / root), ops)
 
 
-def decompose(x, g=None, ops=VECTOR):
-    """:func:`baseline`, then eqs 24 and 25.
+def rank_one_residual(g, b, ops=VECTOR):
+    """``|N - b b^T|_F / (sqrt(2) Tr N)`` with ``N = 1/2 Tr(E E^T) I - E E^T`` (eq 12).
 
-    Returns ``b`` as three rows and ``R_+``, ``R_-`` as nine rows each (for E / s).
+    Zero exactly when ``E`` is essential and ``b`` is its baseline.  It is first order in the
+    distance of ``E`` from the essential matrices, and at least the cubic residual when
+    ``det E = 0`` (the essential-matrix chapter shows why).
     """
-    b = baseline(x, g, ops)
-    inv_bb = 1.0 / (b[0] * b[0] + b[1] * b[1] + b[2] * b[2])
-    cols = [(x[0], x[3], x[6]), (x[1], x[4], x[7]), (x[2], x[5], x[8])]
-    cof = [_cross(cols[1], cols[2]), _cross(cols[2], cols[0]), _cross(cols[0], cols[1])]   # columns of C
+    m00, m11, m22, m01, m02, m12 = g
+    half = 0.5 * (m00 + m11 + m22)
+    r00 = (half - m00) - b[0] * b[0]
+    r11 = (half - m11) - b[1] * b[1]
+    r22 = (half - m22) - b[2] * b[2]
+    r01 = m01 + b[0] * b[1]
+    r02 = m02 + b[0] * b[2]
+    r12 = m12 + b[1] * b[2]
+    sq = r00 * r00 + r11 * r11 + r22 * r22 + 2.0 * (r01 * r01 + r02 * r02 + r12 * r12)
+    return ops.sqrt(0.5 * sq) / half
+
+
+def det_residual(d, g, ops=VECTOR):
+    """``|det E| / |E|_F^3`` from the determinant and the Gram entries."""
+    t = g[0] + g[1] + g[2]
+    return ops.abs(d) / (t * ops.sqrt(t))
+
+
+def cubic_residual(x, g, ops=VECTOR):
+    """``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``: the classic cubic constraint, for diagnosis only."""
+    m00, m11, m22, m01, m02, m12 = g
+    t = m00 + m11 + m22
+    M = ((m00, m01, m02), (m01, m11, m12), (m02, m12, m22))
+    sq = 0.0
+    for i in range(3):
+        for j in range(3):
+            v = 2.0 * (M[i][0] * x[j] + M[i][1] * x[3 + j] + M[i][2] * x[6 + j]) - t * x[3 * i + j]
+            sq = sq + v * v
+    return ops.sqrt(sq) / (t * ops.sqrt(t))
+
+
+def rotations(x, b, crosses):
+    """Eqs 24 and 25: ``R_+ = (C - B E) / (b . b)`` and ``R_- = (C + B E) / (b . b)``, nine rows each."""
+    inv_bb = 1.0 / dot(b, b)
     Rp, Rm = [None] * 9, [None] * 9
-    for j in range(3):
-        be = _cross(b, cols[j])                               # column j of B E
+    for j, e in enumerate(columns(x)):
+        be = cross(b, e)                                      # column j of B E
         for i in range(3):
-            c = cof[j][i] * inv_bb
-            e = be[i] * inv_bb
-            Rp[3 * i + j] = c - e
-            Rm[3 * i + j] = c + e
-    return b, Rp, Rm
+            c = crosses[j][i] * inv_bb                        # C[i, j]: column j of C is crosses[j]
+            v = be[i] * inv_bb
+            Rp[3 * i + j] = c - v
+            Rm[3 * i + j] = c + v
+    return Rp, Rm
+
+
+def decompose(x, ops=VECTOR, check=True):
+    """Both decompositions of ``E`` and, with ``check``, the two residuals of the essential test.
+
+    Returns ``b`` (three rows), ``R_+`` and ``R_-`` (nine rows each), and ``(det, rank_one)``
+    residuals, or None without ``check``.
+    """
+    g = gram(x)
+    crosses = column_crosses(x)
+    b = baseline(g, ops)
+    Rp, Rm = rotations(x, b, crosses)
+    if not check:
+        return b, Rp, Rm, None
+    return b, Rp, Rm, (det_residual(det(x, crosses), g, ops), rank_one_residual(g, b, ops))

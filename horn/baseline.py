@@ -9,40 +9,22 @@ Because ``E E^T = B R R^T B^T = -B^2`` (eq 7) and ``B^2 = b b^T - (b . b) I``
 Every row of ``b b^T`` is parallel to ``b`` (eq 13); the one with the largest
 diagonal element is the accurate one to divide by the square root of that
 element.
+
+:func:`baseline_outer` is the readable path: eq 12 in matrix form, as the chapter writes it.
+:func:`baseline_from_essential` is the kernel path that :func:`horn.decompose` runs
+(:func:`horn._kernel.baseline`); ``tests/package/test_baseline.py`` checks that they agree.
 """
 import numpy as np
 
+from . import _elementwise as ew
 from . import _kernel
-from ._array import DEFAULT_TOL, matmul, trace, transpose
-from .constraints import normalized, require_essential
+from . import _validate as v
 
 
-def _prepare(E, tol, check):
-    """Validated E, its largest entry s (..., 1, 1) and E / s."""
-    E, s, En = normalized(E)
-    if check:
-        require_essential(En, tol)
-    return E, s, En
-
-
-def _outer_of(En):
-    """Eq 12 on an already validated matrix."""
-    EEt = matmul(En, transpose(En))
-    return 0.5 * trace(EEt)[..., None, None] * np.eye(3) - EEt
-
-
-def canonical_sign(b):
-    """Flip each vector so that its component of largest magnitude is positive.
-
-    Ties are broken toward the lowest index, as ``argmax`` breaks them.
-    """
-    k = np.argmax(np.abs(b), axis=-1)[..., None]
-    lead = np.take_along_axis(b, k, axis=-1)
-    return np.where(lead < 0, -b, b)
-
-
-def baseline_outer(E, tol=DEFAULT_TOL, check=True):
+def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
     """The matrix ``b b^T = 1/2 Tr(E E^T) I - E E^T`` (eq 12, shown in eq 13).
+
+    The readable path: eq 12 in matrix form, on ``E`` scaled by a power of two.
 
     Parameters
     ----------
@@ -57,8 +39,14 @@ def baseline_outer(E, tol=DEFAULT_TOL, check=True):
     Returns
     -------
     bbT : ndarray, shape (..., 3, 3)
-        In the units of ``E`` squared; entries above about 1e154 overflow, and
-        :func:`baseline` avoids forming this product at full scale for that reason.
+        In the units of ``E`` squared.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, the zero matrix, a matrix that is not essential
+        within ``tol`` (with ``check``), or entries too large for float64 (beyond about
+        1e154 in ``E``), naming the first such member.
 
     Examples
     --------
@@ -68,22 +56,24 @@ def baseline_outer(E, tol=DEFAULT_TOL, check=True):
            [2., 4., 4.],
            [2., 4., 4.]])
     """
-    _, s, En = _prepare(E, tol, check)
-    return s**2 * _outer_of(En)
+    x, _, e, lead, _ = v.essential_rows(E, tol, check)
+    En = x.T.reshape(lead + (3, 3))
+    EEt = ew.matmul(En, ew.transpose(En))
+    N = 0.5 * ew.trace(EEt)[..., None, None] * np.eye(3) - EEt
+    out, _ = v.unscaled(N, 2 * e.reshape(lead + (1, 1)), "b b^T", (-2, -1))
+    return out
 
 
-def baseline(E, method="rows", tol=DEFAULT_TOL, check=True):
-    """The baseline ``b`` of an essential matrix ``E = B R``, one of the two signs.
+def baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
+    """The baseline ``b`` of an essential matrix ``E = B R``, one of the two signs (eqs 12-13).
+
+    The kernel path of :func:`horn.decompose`: the row of ``b b^T`` with the largest diagonal
+    element, divided by the square root of that element.
 
     Parameters
     ----------
     E : array_like, shape (..., 3, 3)
         Essential matrix or stack of them; lists and integer arrays are accepted.
-    method : {"rows", "columns"}
-        ``"rows"``: the largest row of ``b b^T`` (eq 12), divided by the square
-        root of its diagonal element (the rule below eq 13).
-        ``"columns"``: the largest of the cross products of pairs of columns of
-        ``E`` (eqs 15-16), scaled to length ``sqrt(1/2 Tr(E E^T))`` (eq 18).
     tol, check
         As in :func:`baseline_outer`.
 
@@ -92,27 +82,27 @@ def baseline(E, method="rows", tol=DEFAULT_TOL, check=True):
     b : ndarray, shape (..., 3)
         ``|b| = sqrt(1/2 Tr(E E^T))``, so ``b`` scales with ``E``.  Of the two
         solutions ``+b`` and ``-b`` this returns the one whose component of
-        largest magnitude is positive; both methods follow that rule.
+        largest magnitude is positive (the sign rule).
+
+    Raises
+    ------
+    ValueError
+        As :func:`baseline_outer`; ``b`` itself is too large for float64 only when the
+        entries of ``E`` are near 1.8e308.
 
     Notes
     -----
-    ``E`` is divided by its largest entry before any product is formed and ``b``
-    is scaled back at the end, so entries near 1e-150 or 1e150 neither
-    underflow nor overflow.
+    ``E`` is scaled by a power of two before any product is formed and ``b`` is scaled back
+    at the end, so entries near 1e-300 or 1e300 neither underflow nor overflow.
+    :func:`horn.baseline_from_columns` is the other way of eqs 14-18.
 
     Examples
     --------
     >>> E = essential([0.3, -2.0, 1.0], rodrigues([1, 2, 3], 2.0))
-    >>> baseline(E).round(12)
-    array([-0.3,  2. , -1. ])
-    >>> baseline(E, method="columns").round(12)
+    >>> baseline_from_essential(E).round(12)
     array([-0.3,  2. , -1. ])
     """
-    if method not in ("rows", "columns"):
-        raise ValueError(f"method must be 'rows' or 'columns', got {method!r}")
-    _, s, En = _prepare(E, tol, check)
-    if method == "rows":
-        x, lead = _kernel.to_rows(En)
-        return np.stack(_kernel.baseline(x), axis=-1).reshape(lead + (3,)) * s[..., 0]
-    from .columns import _columns
-    return s[..., 0] * _columns(En)
+    x, _, e, lead, _ = v.essential_rows(E, tol, check)
+    b = np.stack(_kernel.baseline(_kernel.gram(x)), axis=-1).reshape(lead + (3,))
+    out, _ = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
+    return out

@@ -9,7 +9,8 @@ product ``l . (b x R r) = 0`` (eq 3), that is ``l^T B R r = l^T E r = 0``
 """
 import numpy as np
 
-from ._array import DEFAULT_TOL, as_matrices, as_vectors, cross, dot, matmul, matvec, max_abs, require_rotation
+from . import _elementwise as ew
+from . import _validate as v
 
 
 def skew(b):
@@ -37,19 +38,10 @@ def skew(b):
     >>> skew([1, 2, 3]) @ [4, 5, 6] == np.cross([1, 2, 3], [4, 5, 6])
     array([ True,  True,  True])
     """
-    return _skew(as_vectors(b, "b"))
+    return ew.skew(v.vectors(b, "b"))
 
 
-def _skew(b):
-    """:func:`skew` on an already validated array."""
-    b1, b2, b3 = b[..., 0], b[..., 1], b[..., 2]
-    z = np.zeros_like(b1)
-    return np.stack([np.stack([z, -b3, b2], -1),
-                     np.stack([b3, z, -b1], -1),
-                     np.stack([-b2, b1, z], -1)], -2)
-
-
-def unskew(B, tol=DEFAULT_TOL):
+def unskew(B, tol=v.DEFAULT_TOL):
     """The vector ``b`` of a skew-symmetric matrix ``B`` (the inverse of :func:`skew`).
 
     Parameters
@@ -65,23 +57,25 @@ def unskew(B, tol=DEFAULT_TOL):
     Raises
     ------
     ValueError
-        If ``B`` is not skew-symmetric within ``tol``.
+        If a member of ``B`` is not skew-symmetric within ``tol``; the message names it.
 
     Examples
     --------
     >>> unskew([[0, -3, 2], [3, 0, -1], [-2, 1, 0]])
     array([1., 2., 3.])
     """
-    B = as_matrices(B, "B")
-    sym = np.abs(B + np.swapaxes(B, -1, -2)).max(axis=(-2, -1))
-    bad = sym > tol * max_abs(B, (-2, -1))[..., 0, 0]
-    if bad.any():
-        raise ValueError(f"B is not skew-symmetric within tol={tol:g}: |B + B^T| = {sym[bad].max():.3g}")
-    A = 0.5 * (B - np.swapaxes(B, -1, -2))
+    B = v.matrices(B, "B")
+    tol = v.tolerance(tol)
+    Bs, _ = v.scaled(B, (-2, -1))                       # |B + B^T| cannot overflow
+    sym = np.abs(Bs + ew.transpose(Bs)).max(axis=(-2, -1))
+    bad = ~(sym <= tol)
+    worst = float(sym[bad].max()) if bad.any() else 0.0
+    v.require(bad, f"B is not skew-symmetric within tol={tol:g}: |B + B^T| is {worst:.3g} of its largest entry{{at}}")
+    A = 0.5 * B - 0.5 * ew.transpose(B)
     return np.stack([A[..., 2, 1], A[..., 0, 2], A[..., 1, 0]], -1)
 
 
-def essential(b, R, tol=DEFAULT_TOL):
+def essential(b, R, tol=v.DEFAULT_TOL):
     """The essential matrix ``E = B R`` (eq 6).
 
     Parameters
@@ -98,6 +92,12 @@ def essential(b, R, tol=DEFAULT_TOL):
     -------
     E : ndarray, shape (..., 3, 3)
 
+    Raises
+    ------
+    ValueError
+        If ``R`` is not a rotation within ``tol`` (NaN entries included), or an entry of ``E``
+        is too large for float64.
+
     Examples
     --------
     A sideways baseline and no rotation give the classic rectified-stereo matrix:
@@ -107,13 +107,14 @@ def essential(b, R, tol=DEFAULT_TOL):
            [ 0.,  0., -1.],
            [ 0.,  1.,  0.]])
     """
-    b = as_vectors(b, "b")
-    R = as_matrices(R, "R")
-    require_rotation(R, "R", tol)
-    return matmul(_skew(b), R)
+    b = v.vectors(b, "b")
+    R = v.rotations(R, "R", tol)
+    bs, e = v.scaled(b, (-1,))
+    E, _ = v.unscaled(ew.matmul(ew.skew(bs), R), e[..., None], "E", (-2, -1))
+    return E
 
 
-def coplanarity(l, r, b, R):
+def coplanarity_residual(l, r, b, R):
     """The triple product ``[l b r'] = l . (b x R r)`` for each ray pair (eqs 2-5).
 
     It is zero exactly when the two rays and the baseline lie in one plane.
@@ -133,19 +134,26 @@ def coplanarity(l, r, b, R):
     Returns
     -------
     residual : ndarray, shape (...)
+        Each vector is scaled by a power of two before the products are formed, so the
+        result is right wherever float64 can hold it, whatever the scale of the inputs.
+
+    Raises
+    ------
+    ValueError
+        If a residual is too large for float64.
 
     Examples
     --------
     A point 5 units ahead, seen from both cameras of a rectified pair:
 
     >>> P = np.array([0.2, 0.1, 5.0]); b = np.array([1.0, 0, 0])
-    >>> float(coplanarity(P, P - b, b, np.eye(3)))
+    >>> float(coplanarity_residual(P, P - b, b, np.eye(3)))
     0.0
-    >>> float(coplanarity(P, P - b + [0, 0.1, 0], b, np.eye(3)))  # a ray off the plane
+    >>> float(coplanarity_residual(P, P - b + [0, 0.1, 0], b, np.eye(3)))  # a ray off the plane
     0.5
     """
-    l = as_vectors(l, "l")
-    r = as_vectors(r, "r")
-    b = as_vectors(b, "b")
-    R = as_matrices(R, "R")
-    return dot(l, cross(b, matvec(R, r)))
+    (l, el), (r, er), (b, eb) = (v.scaled(v.vectors(a, n), (-1,)) for a, n in ((l, "l"), (r, "r"), (b, "b")))
+    R, eR = v.scaled(v.matrices(R, "R"), (-2, -1))
+    value = ew.dot(l, ew.cross(b, ew.matvec(R, r)))
+    out, _ = v.unscaled(value, (el + er + eb)[..., 0] + eR[..., 0, 0], "the coplanarity residual", ())
+    return out

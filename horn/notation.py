@@ -15,7 +15,10 @@ Both are the same equation when OpenCV's *first* camera is the paper's
 Taking the left camera as OpenCV's first instead swaps the roles: see
 :func:`swap_cameras`, which transposes ``E``.
 """
-from ._array import as_matrices, as_vectors, matvec, transpose
+import numpy as np
+
+from . import _elementwise as ew
+from . import _validate as v
 
 
 def to_opencv(b, R):
@@ -40,7 +43,7 @@ def to_opencv(b, R):
     >>> t_cv
     array([1., 0., 0.])
     """
-    return as_matrices(R, "R"), as_vectors(b, "b")
+    return v.matrices(R, "R").copy(), v.vectors(b, "b").copy()
 
 
 def from_opencv(R_cv, t_cv):
@@ -52,7 +55,7 @@ def from_opencv(R_cv, t_cv):
     >>> b
     array([0., 0., 1.])
     """
-    return as_vectors(t_cv, "t_cv"), as_matrices(R_cv, "R_cv")
+    return v.vectors(t_cv, "t_cv").copy(), v.matrices(R_cv, "R_cv").copy()
 
 
 def swap_cameras(b, R):
@@ -68,6 +71,9 @@ def swap_cameras(b, R):
     >>> np.allclose(essential(b2, R2), essential(b, R).T)
     True
     """
-    b = as_vectors(b, "b")
-    Rt = transpose(as_matrices(R, "R"))
-    return -matvec(Rt, b), Rt
+    b = v.vectors(b, "b")
+    Rt = ew.transpose(v.matrices(R, "R"))
+    with np.errstate(over="ignore"):
+        b2 = -ew.matvec(Rt, b)
+    v.require(~np.isfinite(b2).all(axis=-1), "-R^T b is too large for float64{at}")
+    return b2, Rt.copy()

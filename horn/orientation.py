@@ -12,13 +12,17 @@ whose *rows* are ``e2 x e3, e3 x e1, e1 x e2``.  That matrix is the adjugate
 cofactor matrix ``C`` in the usual sense (``C_ij = (-1)^(i+j) M_ij``, sympy's
 ``Matrix.cofactor_matrix()``).  Eq 24 holds with ``Cofactors(E)^T = C``, so
 here it reads ``(b . b) R = cofactors(E) - B E``.
+
+:func:`rotation_from_essential` is the readable path, eq 24 in matrix form; :func:`horn.decompose`
+runs the kernel path (:func:`horn._kernel.rotations`), and ``tests/package/test_orientation.py``
+checks that they agree.
 """
 import numpy as np
 
-from ._array import DEFAULT_TOL, _where, as_matrices, as_vectors, dot, matmul, max_abs, require_nonzero, transpose
-from .baseline import _outer_of, _prepare
-from .columns import _crosses
-from .coplanarity import _skew
+from . import _elementwise as ew
+from . import _kernel
+from . import _validate as v
+from .baseline_columns import column_crosses
 
 
 def cofactors(E):
@@ -40,6 +44,11 @@ def cofactors(E):
         ``Cofactors(E)``; so the paper's ``Cofactors(E)^T`` in eq 24 is ``C``.
         For ``E = B R``, ``C = b b^T R`` (eq 22 transposed).
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, or entries too large for float64.
+
     Examples
     --------
     >>> cofactors([[1, 2, 3], [4, 5, 6], [7, 8, 10]])
@@ -47,11 +56,13 @@ def cofactors(E):
            [  4., -11.,   6.],
            [ -3.,   6.,  -3.]])
     """
-    return transpose(_crosses(as_matrices(E)))
+    return ew.transpose(column_crosses(E))
 
 
-def rotation(E, b, tol=DEFAULT_TOL, check=True):
+def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
     """The rotation that pairs with baseline ``b``: ``R = (C - B E) / (b . b)`` (eq 24).
+
+    The readable path: eq 24 in matrix form.
 
     Parameters
     ----------
@@ -59,10 +70,10 @@ def rotation(E, b, tol=DEFAULT_TOL, check=True):
         Essential matrix or stack.
     b : array_like, shape (..., 3)
         One of the two baselines of ``E`` (either sign), at the scale of ``E``,
-        for example from :func:`horn.baseline`.  Leading dimensions broadcast.
+        for example from :func:`horn.baseline_from_essential`.  Leading dimensions broadcast.
     tol : float
         Accepted scale-free residuals: of ``E`` as an essential matrix, and of
-        ``b b^T`` against eq 12.
+        ``b b^T`` against eq 12 (the ``rank_one`` residual with this ``b``).
     check : bool
         Set False to skip both tests.
 
@@ -75,25 +86,22 @@ def rotation(E, b, tol=DEFAULT_TOL, check=True):
     Examples
     --------
     >>> R = rodrigues([1, 0, 0], 0.7); E = essential([0, 0, 2.0], R)
-    >>> np.allclose(rotation(E, [0, 0, 2.0]), R)
+    >>> np.allclose(rotation_from_essential(E, [0, 0, 2.0]), R)
     True
-    >>> np.allclose(rotation(E, [0, 0, -2.0]), flip([0, 0, 1]) @ R)  # eq 29
+    >>> np.allclose(rotation_from_essential(E, [0, 0, -2.0]), flip([0, 0, 1]) @ R)  # eq 29
     True
     """
-    _, s, En = _prepare(E, tol, check)
-    b = as_vectors(b, "b")
-    require_nonzero(b, "b", "a zero baseline fixes no rotation")
-    bn = b / s[..., 0]
+    x, _, e, lead, _ = v.essential_rows(E, tol, check)
+    b = v.vectors(b, "b", nonzero="a zero baseline fixes no rotation")
+    bn = np.ldexp(b, -e.reshape(lead + (1,)))
+    En = x.T.reshape(lead + (3, 3))
     if check:
-        M = _outer_of(En)
-        gap = np.abs(bn[..., :, None] * bn[..., None, :] - M).max(axis=(-2, -1)) / max_abs(M, (-2, -1))[..., 0, 0]
+        gap = _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(bn))
         bad = ~(gap <= tol)
-        if bad.any():
-            raise ValueError(f"b is not a baseline of E: |b b^T - (1/2 Tr(E E^T) I - E E^T)| is "
-                             f"{gap[bad].max():.3g} of its largest entry, over tol={tol:g}{_where(bad)}")
-    return _rotation_of(En, bn)
-
-
-def _rotation_of(En, bn):
-    """Eq 24 on E / s and b / s."""
-    return (transpose(_crosses(En)) - matmul(_skew(bn), En)) / dot(bn, bn)[..., None, None]
+        worst = float(np.max(gap[bad])) if bad.any() else 0.0
+        v.require(bad, f"b is not a baseline of E: b b^T differs from 1/2 Tr(E E^T) I - E E^T by {worst:.3g} "
+                       f"(scale-free), over tol={tol:g}{{at}}")
+    with np.errstate(all="ignore"):
+        R = (ew.transpose(ew.column_crosses(En)) - ew.matmul(ew.skew(bn), En)) / ew.dot(bn, bn)[..., None, None]
+    v.require(~np.isfinite(R).all(axis=(-2, -1)), "b is far too long or too short for E, so eq 24 gives no finite R{at}")
+    return R

@@ -3,7 +3,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._array import as_matrices, as_real, as_vectors, dot, matvec, require_nonzero, require_rotation, transpose
+from . import _elementwise as ew
+from . import _validate as v
 from .coplanarity import essential
 from .solutions import rodrigues
 
@@ -29,19 +30,15 @@ def rotation_from_quaternion(q):
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    q = as_real(q, "q", (4,))
-    require_nonzero(q, "q", "a zero quaternion is no rotation")
-    q = q / np.abs(q).max(axis=-1, keepdims=True)
+    q = v.real_array(q, "q", (4,))
+    v.require(~(q != 0).any(axis=-1), "q is zero{at}: a zero quaternion is no rotation")
+    q, _ = v.scaled(q, (-1,))
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     M = np.stack([
         np.stack([w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y)], -1),
         np.stack([2*(x*y + w*z), w*w - x*x + y*y - z*z, 2*(y*z - w*x)], -1),
         np.stack([2*(x*z - w*y), 2*(y*z + w*x), w*w - x*x - y*y + z*z], -1)], -2)
     return M / (w*w + x*x + y*y + z*z)[..., None, None]
-
-
-def _shape(size):
-    return () if size is None else tuple(np.atleast_1d(size).astype(int))
 
 
 def random_rotation(rng=None, size=None):
@@ -65,7 +62,7 @@ def random_rotation(rng=None, size=None):
     ((5, 3, 3), True)
     """
     rng = np.random.default_rng(rng)
-    q = rng.standard_normal(_shape(size) + (4,))
+    q = rng.standard_normal(v.stack_shape(size) + (4,))
     return rotation_from_quaternion(q)
 
 
@@ -99,7 +96,7 @@ def random_essential(rng=None, size=None):
     """
     rng = np.random.default_rng(rng)
     R = random_rotation(rng, size)
-    b = rng.standard_normal(_shape(size) + (3,))
+    b = rng.standard_normal(v.stack_shape(size) + (3,))
     return Pose(essential(b, R), b, R)
 
 
@@ -138,7 +135,9 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
     R : array_like, shape (3, 3), optional
         Default: a random rotation of at most 0.5 rad.
     depth : (float, float)
+        Range of the points' depths in the left camera, ``0 < near <= far``.
     fov : float
+        Positive width of the field of view at unit depth.
 
     Returns
     -------
@@ -147,34 +146,37 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
     Raises
     ------
     ValueError
-        If the right camera sees too few of the drawn points.
+        For a bad argument (``n`` not a positive integer, a depth range not in front of the
+        camera, ``R`` not a rotation), or if the right camera sees too few of the drawn points.
 
     Examples
     --------
     >>> s = synthetic_scene(0, n=6)
     >>> s.l.shape, bool(np.allclose(s.l[:, 2], 1))
     ((6, 3), True)
-    >>> bool(np.abs(coplanarity(s.l, s.r, s.b, s.R)).max() < 1e-12)
+    >>> bool(np.abs(coplanarity_residual(s.l, s.r, s.b, s.R)).max() < 1e-12)
     True
     """
+    n = v.integer(n, "n", 1)
+    near, far = v.interval(depth, "depth")
+    fov = v.real_number(fov, "fov", 0.0, low_open=True)
     rng = np.random.default_rng(rng)
     if b is None:
         b = rng.standard_normal(3)
-        b /= np.sqrt(dot(b, b))
+        b /= np.sqrt(ew.dot(b, b))
     if R is None:
         R = rodrigues(rng.standard_normal(3), rng.uniform(0.0, 0.5))
-    b = as_vectors(b, "b")
-    R = as_matrices(R, "R")
-    require_rotation(R)
+    b = v.vectors(b, "b")
+    R = v.rotations(R, "R")
     if b.shape != (3,) or R.shape != (3, 3):
         raise ValueError("synthetic_scene makes one scene: b must have shape (3,) and R shape (3, 3)")
     kept = []
     total = 0
     for _ in range(100):
-        z = rng.uniform(depth[0], depth[1], 4 * n)
+        z = rng.uniform(near, far, 4 * n)
         xy = rng.uniform(-0.5, 0.5, (4 * n, 2)) * fov * z[:, None]
         P = np.column_stack([xy, z])
-        Pr = matvec(transpose(R), P - b)
+        Pr = ew.matvec(ew.transpose(R), P - b)
         good = Pr[:, 2] >= 0.1
         kept.append(P[good])
         total += int(good.sum())
@@ -184,5 +186,5 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
         raise ValueError("the right camera sees too few points of the left camera's view; "
                          "choose b and R so that the cameras look at a common region")
     P = np.concatenate(kept)[:n]
-    Pr = matvec(transpose(R), P - b)
+    Pr = ew.matvec(ew.transpose(R), P - b)
     return Scene(P, P / P[:, 2:], Pr / Pr[:, 2:], b, R, essential(b, R))

@@ -13,10 +13,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import _elementwise as ew
 from . import _kernel
-from ._array import DEFAULT_TOL, as_matrices, as_vectors, dot, max_abs, outer, require_nonzero
-from .constraints import require_finite_nonzero, require_small
-from .coplanarity import _skew
+from . import _validate as v
 
 
 #: Matrices per pass of the batched kernel: small enough for the working arrays to stay in cache.
@@ -32,7 +31,18 @@ class Solutions(NamedTuple):
     """Rotations, shape (..., k, 3, 3)."""
 
 
-def decompose(E, tol=DEFAULT_TOL, check=True):
+class MaskedSolutions(NamedTuple):
+    """Per-member results (``invalid="nan"``): NaN wherever ``valid`` is False."""
+
+    b: np.ndarray
+    """Baselines, as in :class:`Solutions`."""
+    R: np.ndarray
+    """Rotations, as in :class:`Solutions`."""
+    valid: np.ndarray
+    """Shape (...): True for the members that the raising call would have accepted."""
+
+
+def decompose(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
     """The two decompositions ``E = B R`` of an essential matrix (eqs 12, 24, 25).
 
     Parameters
@@ -41,25 +51,31 @@ def decompose(E, tol=DEFAULT_TOL, check=True):
         Essential matrix or stack of them.  Lists and integer arrays are
         accepted; every member is treated on its own.
     tol : float
-        Accepted scale-free residual of ``E`` as an essential matrix (see
-        :func:`horn.essential_residual`).
+        Accepted scale-free residuals of ``E`` as an essential matrix (the ``det`` and
+        ``rank_one`` residuals of :func:`horn.essential_residual`).
     check : bool
         Set False to skip that test; shape, NaN/inf and the zero matrix are
         always checked.
+    invalid : {"raise", "nan"}
+        ``"raise"``: a bad member makes the whole call raise, naming it.  ``"nan"``: return
+        results for every member with a validity mask, NaN where invalid, as batched
+        RANSAC hypotheses need; the valid members are bit for bit what the raising call
+        gives on them.
 
     Returns
     -------
-    Solutions
+    Solutions or MaskedSolutions
         ``b`` of shape (..., 2, 3) and ``R`` of shape (..., 2, 3, 3).
-        Solution 0 is ``(b, R_+)`` with ``b`` the baseline of :func:`horn.baseline`
+        Solution 0 is ``(b, R_+)`` with ``b`` the baseline of :func:`horn.baseline_from_essential`
         (its component of largest magnitude positive); solution 1 is
-        ``(-b, R_-)`` with ``R_- = F R_+`` (eq 29).
+        ``(-b, R_-)`` with ``R_- = F R_+`` (eq 29).  With ``invalid="nan"`` also ``valid``.
 
     Raises
     ------
     ValueError
-        Wrong shape, NaN or inf, the zero matrix, or (with ``check``) a matrix
-        that is not essential within ``tol``.
+        Wrong shape, NaN or inf, the zero matrix, (with ``check``) a matrix that is not
+        essential within ``tol``, or a baseline too large for float64; with
+        ``invalid="nan"`` only for a wrong shape or a bad argument.
 
     Examples
     --------
@@ -71,59 +87,80 @@ def decompose(E, tol=DEFAULT_TOL, check=True):
     True
     >>> np.allclose(sol.R[0], flip(b) @ R)
     True
+    >>> decompose([essential(b, R), np.eye(3)], invalid="nan").valid
+    array([ True, False])
     """
-    E = as_matrices(E, check_finite=False)
-    if E.ndim == 2:
+    invalid = v.option(invalid, "invalid", v.INVALID)
+    tol = v.tolerance(tol)
+    E = v.matrices(E, finite=False)
+    if E.ndim == 2 and invalid == "raise":
         return _decompose_one(E, tol, check)
     lead = E.shape[:-2]
-    flat = E.reshape(-1, 9)
+    flat = E.reshape(-1, 3, 3)
     n = len(flat)
-    b_rows, R_rows = np.empty((6, n)), np.empty((18, n))
-    scale, det, cubic = np.empty(n), np.empty(n), np.empty(n)
-    with np.errstate(invalid="ignore", divide="ignore"):   # bad members are reported below
+    rows, scale, det, rank_one = np.empty((24, n)), np.empty(n), np.empty(n), np.empty(n)
+    with np.errstate(all="ignore"):                         # bad members are reported below
         for start in range(0, n, CHUNK):                    # chunks that stay in the processor's cache
             part = slice(start, start + CHUNK)
-            x, s, _ = _kernel.scaled_rows(flat[part])
-            g = _kernel.gram(x)
+            x, scale[part], e, _ = v.scaled_rows(flat[part])
+            b, Rp, Rm, res = _kernel.decompose(x, check=check)
+            for k in range(3):
+                rows[k, part] = np.ldexp(b[k], e)
+                rows[3 + k, part] = -rows[k, part]
+            rows[6:15, part] = Rp
+            rows[15:24, part] = Rm
             if check:
-                det[part], cubic[part] = _kernel.residuals(x, g)
-            bn, Rp, Rm = _kernel.decompose(x, g)
-            bs = [c * s for c in bn]
-            b_rows[:, part] = bs + [-c for c in bs]
-            R_rows[:, part] = Rp + Rm
-            scale[part] = s
-    require_finite_nonzero(scale.reshape(lead))
+                det[part], rank_one[part] = res
+    problems = v.matrix_problems(scale, lead)
     if check:
-        require_small(det.reshape(lead), cubic.reshape(lead), tol)
-    # Written row-wise (contiguous) and returned as a transposed view, without a copy.
-    return Solutions(b=b_rows.T.reshape(lead + (2, 3)), R=R_rows.T.reshape(lead + (2, 3, 3)))
+        problems.append(v.essential_problem(det, rank_one, lead, tol))
+    problems.append((~np.isfinite(rows[0:3]).all(axis=0).reshape(lead),
+                     "the baseline of E is too large for float64{at}: the entries of E are near 1.8e308"))
+    valid = v.settle(problems, lead, invalid)
+    # Written row-wise (contiguous) and returned as transposed views, without a copy.
+    b, R = rows[:6].T.reshape(lead + (2, 3)), rows[6:].T.reshape(lead + (2, 3, 3))
+    if valid is None:
+        return Solutions(b, R)
+    b[~valid] = np.nan
+    R[~valid] = np.nan
+    return MaskedSolutions(b, R, valid)
 
 
 def _decompose_one(E, tol, check):
-    """:func:`decompose` of a single matrix, on Python floats: the same operations, less overhead."""
+    """:func:`decompose` of a single matrix, on Python floats: the same operations, less overhead.
+
+    Anything unusual is handed to the validation layer, which raises the message a stack would.
+    """
     flat = E.ravel().tolist()
     s = max(map(abs, flat))
-    require_finite_nonzero(np.float64(s) if all(map(math.isfinite, flat)) else np.float64(np.nan))
-    x = [v / s for v in flat]
-    g = _kernel.gram(x)
-    if check:
-        require_small(*_kernel.residuals(x, g, _kernel.SCALAR), tol)
-    bn, Rp, Rm = _kernel.decompose(x, g, _kernel.SCALAR)
-    bs = [c * s for c in bn]
-    return Solutions(b=np.array(bs + [-c for c in bs]).reshape(2, 3), R=np.array(Rp + Rm).reshape(2, 3, 3))
+    if not (s > 0 and all(map(math.isfinite, flat))):
+        v.settle(v.matrix_problems(np.float64(s if all(map(math.isfinite, flat)) else np.nan), ()), (), "raise")
+    e = math.frexp(s)[1]
+    x = [math.ldexp(c, -e) for c in flat]
+    b, Rp, Rm, res = _kernel.decompose(x, _kernel.SCALAR, check)
+    if check and not (res[0] <= tol and res[1] <= tol):
+        v.settle([v.essential_problem(np.float64(res[0]), np.float64(res[1]), (), tol)], (), "raise")
+    try:
+        b = [math.ldexp(c, e) for c in b]
+    except OverflowError:
+        b = [math.inf]
+    if not all(map(math.isfinite, b)):
+        v.require(True, "the baseline of E is too large for float64{at}: the entries of E are near 1.8e308")
+    out = np.array(b + [-c for c in b] + Rp + Rm)
+    return Solutions(b=out[:6].reshape(2, 3), R=out[6:].reshape(2, 3, 3))
 
 
-def solutions(E, tol=DEFAULT_TOL, check=True):
+def four_solutions(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
     """The four combinations of baseline and rotation allowed by ``E`` and ``-E`` (section 2.4).
 
     Parameters
     ----------
-    E, tol, check
+    E, tol, check, invalid
         As in :func:`decompose`.
 
     Returns
     -------
-    Solutions
+    Solutions or MaskedSolutions
         ``b`` of shape (..., 4, 3) and ``R`` of shape (..., 4, 3, 3), in the
         order ``(b, R_+)``, ``(-b, R_-)``, ``(-b, R_+)``, ``(b, R_-)``.
         The first two are :func:`decompose` of ``E``; the last two decompose
@@ -132,14 +169,15 @@ def solutions(E, tol=DEFAULT_TOL, check=True):
     Examples
     --------
     >>> E = essential([1.0, 0, 0], rodrigues([0, 1, 0], 0.2))
-    >>> sol = solutions(E)
+    >>> sol = four_solutions(E)
     >>> [bool(np.allclose(essential(b, R), E)) for b, R in zip(*sol)]
     [True, True, False, False]
     >>> [bool(np.allclose(essential(b, R), -E)) for b, R in zip(*sol)]
     [False, False, True, True]
     """
-    b, R = decompose(E, tol, check)
-    return Solutions(b=np.concatenate([b, -b], axis=-2), R=np.concatenate([R, R], axis=-3))
+    sol = decompose(E, tol, check, invalid)
+    four = np.concatenate([sol.b, -sol.b], axis=-2), np.concatenate([sol.R, sol.R], axis=-3)
+    return Solutions(*four) if invalid == "raise" else MaskedSolutions(*four, sol.valid)
 
 
 def flip(b):
@@ -162,10 +200,9 @@ def flip(b):
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    b = as_vectors(b, "b")
-    require_nonzero(b, "b", "a zero vector has no direction")
-    bn = b / max_abs(b, (-1,))
-    return 2.0 * outer(bn, bn) / dot(bn, bn)[..., None, None] - np.eye(3)
+    b = v.vectors(b, "b", nonzero="a zero vector has no direction")
+    bn, _ = v.scaled(b, (-1,))
+    return 2.0 * ew.outer(bn, bn) / ew.dot(bn, bn)[..., None, None] - np.eye(3)
 
 
 def rodrigues(axis, angle):
@@ -180,7 +217,7 @@ def rodrigues(axis, angle):
     axis : array_like, shape (..., 3)
         Non-zero; it is normalized.
     angle : array_like, shape (...)
-        In radians.  Leading dimensions of ``axis`` and ``angle`` broadcast.
+        Real, in radians.  Leading dimensions of ``axis`` and ``angle`` broadcast.
 
     Returns
     -------
@@ -193,16 +230,10 @@ def rodrigues(axis, angle):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    axis = as_vectors(axis, "axis")
-    require_nonzero(axis, "axis", "a zero vector has no direction")
-    try:
-        t = np.asarray(angle, dtype=np.float64)
-    except (TypeError, ValueError) as err:
-        raise ValueError(f"angle must be real numbers: {err}") from None
-    if not np.isfinite(t).all():
-        raise ValueError("angle contains NaN or infinite entries")
-    a = axis / max_abs(axis, (-1,))
-    w = a / np.sqrt(dot(a, a))[..., None]
+    axis = v.vectors(axis, "axis", nonzero="a zero vector has no direction")
+    t = v.real_array(angle, "angle")
+    a, _ = v.scaled(axis, (-1,))
+    w = a / np.sqrt(ew.dot(a, a))[..., None]
     c = np.cos(t)[..., None, None]
     s = np.sin(t)[..., None, None]
-    return c * np.eye(3) + s * _skew(w) + (1.0 - c) * outer(w, w)
+    return c * np.eye(3) + s * ew.skew(w) + (1.0 - c) * ew.outer(w, w)

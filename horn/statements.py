@@ -157,7 +157,7 @@ def registry():
     # The SVD method.
     a = hs.vector("a")
     pq = sp.symbols("p0:4", real=True)
-    U = hs.rotation(pq)
+    U = hs.rotation_from_quaternion(pq)
     Wq = sp.Matrix([[0, -1, 0], [1, 0, 0], [0, 0, 1]])
     D = sp.diag(1, 1, 0)
     svd = (("p != 0: U = M(p)/(p . p)", sum(x**2 for x in pq)),)

@@ -12,7 +12,7 @@ import os
 
 import sympy as sp
 
-__all__ = ["vector", "skew", "quaternion_matrix", "rotation", "det", "cofactors", "general_pose", "general_essential",
+__all__ = ["vector", "skew", "quaternion_matrix", "rotation_from_quaternion", "det", "cofactors", "general_pose", "general_essential",
            "is_zero", "decide", "establish", "ESTABLISHED", "reduced", "equal"]
 
 
@@ -52,10 +52,10 @@ def quaternion_matrix(q):
         [2 * (x * z - w * y), 2 * (y * z + w * x), w**2 - x**2 - y**2 + z**2]])
 
 
-def rotation(q):
+def rotation_from_quaternion(q):
     """The rotation ``M(q) / (q . q)`` of a symbolic quaternion ``q``.
 
-    >>> R = rotation(sp.symbols("q0:4", real=True))
+    >>> R = rotation_from_quaternion(sp.symbols("q0:4", real=True))
     >>> is_zero(R * R.T - sp.eye(3)) and is_zero(R.det() - 1)
     True
     """
@@ -102,14 +102,14 @@ def general_essential():
 
 
 def general_pose():
-    """Symbols for every pose: ``(b, q, R)`` with ``b = (b1, b2, b3)``, ``q = (q0, ..., q3)``, ``R = rotation(q)``.
+    """Symbols for every pose: ``(b, q, R)`` with ``b = (b1, b2, b3)``, ``q = (q0, ..., q3)``, ``R = rotation_from_quaternion(q)``.
 
     >>> b, q, R = general_pose()
     >>> q
     (q0, q1, q2, q3)
     """
     q = sp.symbols("q0:4", real=True)
-    return vector("b"), q, rotation(q)
+    return vector("b"), q, rotation_from_quaternion(q)
 
 
 def _entries(expr, what="is_zero"):

@@ -1,4 +1,4 @@
-"""Agreement with OpenCV under the mapping of horn.notation: OpenCV's camera 1 is the paper's right camera."""
+"""horn.notation: the paper's conventions against OpenCV's, whose camera 1 is the paper's right camera."""
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st

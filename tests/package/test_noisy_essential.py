@@ -20,7 +20,7 @@ def test_eight_point_on_noisy_rays_is_not_essential():
     l = s.l + 1e-3 * rng.standard_normal(s.l.shape)
     E = horn.eight_point(l, s.r)
     assert not horn.is_essential(E)
-    assert np.abs(horn.coplanarity(l, s.r, s.b, s.R)).max() > 0
+    assert np.abs(horn.coplanarity_residual(l, s.r, s.b, s.R)).max() > 0
 
 
 def test_eight_point_stack_is_a_loop():

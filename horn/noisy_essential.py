@@ -7,8 +7,9 @@ not decomposable (section 1 of the paper).
 """
 import numpy as np
 
-from ._array import as_vectors, max_abs, require_nonzero
-from .constraints import normalized
+from . import _elementwise as ew
+from . import _validate as v
+from .how_many_solutions import positive_solution
 
 
 def eight_point(l, r):
@@ -45,18 +46,14 @@ def eight_point(l, r):
     >>> bool(np.allclose(E, s.E) or np.allclose(E, -s.E))
     True
     """
-    l = as_vectors(l, "l")
-    r = as_vectors(r, "r")
-    if l.ndim < 2 or l.shape != r.shape:
+    l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
+    if l.shape != r.shape:
         raise ValueError(f"l and r must both have shape (..., n, 3), got {l.shape} and {r.shape}")
     if l.shape[-2] < 8:
         raise ValueError(f"the eight-point method needs at least 8 ray pairs, got {l.shape[-2]}")
-    for v, name in ((l, "l"), (r, "r")):
-        require_nonzero(v, name, "a zero ray has no direction")
-    l = l / max_abs(l, (-1,))
-    r = r / max_abs(r, (-1,))
-    l = l / np.sqrt((l * l).sum(-1, keepdims=True))
-    r = r / np.sqrt((r * r).sum(-1, keepdims=True))
+    l, r = v.scaled(l, (-1,))[0], v.scaled(r, (-1,))[0]
+    l = l / np.sqrt(ew.dot(l, l))[..., None]
+    r = r / np.sqrt(ew.dot(r, r))[..., None]
     A = (l[..., :, :, None] * r[..., :, None, :]).reshape(l.shape[:-1] + (9,))
     if A.shape[-2] < 9:  # eight rows: add a zero row so the reduced SVD keeps the null vector
         A = np.concatenate([A, np.zeros(A.shape[:-2] + (9 - A.shape[-2], 9))], axis=-2)
@@ -96,11 +93,12 @@ def nearest_essential(E):
            [0. , 0.9, 0. ],
            [0. , 0. , 0. ]])
     """
-    _, s, En = normalized(E)
+    En, e = _nonzero_scaled(E, "E", v.NO_POSE)
     U, S, Vt = np.linalg.svd(En)
     mean = 0.5 * (S[..., 0] + S[..., 1])
     D = np.stack([mean, mean, np.zeros_like(mean)], axis=-1)
-    return s * np.matmul(U * D[..., None, :], Vt)
+    out, _ = v.unscaled(np.matmul(U * D[..., None, :], Vt), e, "the nearest essential matrix", (-2, -1))
+    return out
 
 
 def nearest_rotation(M):
@@ -128,12 +126,20 @@ def nearest_rotation(M):
            [0., 1., 0.],
            [0., 0., 1.]])
     """
-    _, _, Mn = normalized(M, "M", "no rotation is nearest to it")
+    Mn, _ = _nonzero_scaled(M, "M", "no rotation is nearest to it")
     U, _, Vt = np.linalg.svd(Mn)
     d = np.sign(np.linalg.det(np.matmul(U, Vt)))
     d = np.where(d == 0, 1.0, d)
     U = U * np.stack([np.ones_like(d), np.ones_like(d), d], axis=-1)[..., None, :]
     return np.matmul(U, Vt)
+
+
+def _nonzero_scaled(M, name, why):
+    """``M`` validated and scaled by a power of two, and its exponents; the zero matrix is refused."""
+    M = v.matrices(M, name)
+    Mn, e = v.scaled(M, (-2, -1))
+    v.require((Mn == 0).all(axis=(-2, -1)), f"{name} is the zero matrix{{at}}: {why}")
+    return Mn, e
 
 
 def relative_pose(l, r, strict=False):
@@ -166,7 +172,7 @@ def relative_pose(l, r, strict=False):
     >>> np.allclose(b, s.b / np.linalg.norm(s.b)) and np.allclose(R, s.R)
     True
     """
-    from .positive import positive_solution
     E = nearest_essential(eight_point(l, r))
     b, R = positive_solution(E, l, r, strict=strict)
-    return b / np.sqrt((b * b).sum(-1, keepdims=True)), R
+    b, _ = v.scaled(b, (-1,))
+    return b / np.sqrt(ew.dot(b, b))[..., None], R

@@ -6,7 +6,7 @@ from hypothesis.extra.numpy import arrays
 from hypothesis import strategies as st
 
 import horn
-from conftest import baselines, rotations
+from conftest import baselines, rotations, scales
 
 small_ints = arrays(np.int64, (3, 3), elements=st.integers(-9, 9))
 
@@ -36,18 +36,27 @@ def test_cofactors_of_essential_is_bbT_R(b, R):
 @given(baselines, rotations)
 def test_rotation_eq_24_gives_R_for_b_and_FR_for_minus_b(b, R):
     E = horn.essential(b, R)
-    assert np.abs(horn.rotation(E, b) - R).max() < 1e-12
-    assert np.abs(horn.rotation(E, -b) - horn.flip(b) @ R).max() < 1e-12
+    assert np.abs(horn.rotation_from_essential(E, b) - R).max() < 1e-12
+    assert np.abs(horn.rotation_from_essential(E, -b) - horn.flip(b) @ R).max() < 1e-12
 
 
 def test_rotation_rejects_a_baseline_that_is_not_of_E():
     E, b, R = horn.random_essential(3)
     with pytest.raises(ValueError, match="not a baseline of E"):
-        horn.rotation(E, b + [0.1, 0, 0])
+        horn.rotation_from_essential(E, b + [0.1, 0, 0])
     with pytest.raises(ValueError, match="zero"):
-        horn.rotation(E, [0, 0, 0])
+        horn.rotation_from_essential(E, [0, 0, 0])
 
 
 def test_singular_matrix_cofactors_need_no_inverse():
     E = np.diag([1.0, 1.0, 0.0])
     assert np.array_equal(horn.cofactors(E), np.diag([0.0, 0.0, 1.0]))
+
+
+@given(baselines, rotations, scales)
+def test_the_readable_path_and_the_kernel_path_agree(b, R, k):
+    """rotation_from_essential (eq 24 as matrices) against the rotations decompose returns."""
+    E = k * horn.essential(b, R)
+    sol = horn.decompose(E)
+    for kb, kR in zip(sol.b, sol.R):
+        assert np.abs(horn.rotation_from_essential(E, kb) - kR).max() < 1e-14

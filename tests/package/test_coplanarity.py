@@ -36,12 +36,12 @@ def test_essential_rejects_a_matrix_that_is_not_a_rotation():
 
 def test_coplanarity_vanishes_on_a_scene_and_equals_lTEr():
     s = horn.synthetic_scene(3, 50)
-    res = horn.coplanarity(s.l, s.r, s.b, s.R)
+    res = horn.coplanarity_residual(s.l, s.r, s.b, s.R)
     assert res.shape == (50,)
     assert np.abs(res).max() < 1e-12
     rng = np.random.default_rng(4)
     l, r = rng.standard_normal((2, 50, 3))
-    res = horn.coplanarity(l, r, s.b, s.R)
+    res = horn.coplanarity_residual(l, r, s.b, s.R)
     assert np.abs(res).min() > 0
     assert np.allclose(res, np.einsum("ni,ij,nj->n", l, s.E, r))
 
@@ -50,7 +50,7 @@ def test_coplanarity_broadcasts_over_poses():
     E, b, R = horn.random_essential(5, size=4)
     l = np.random.default_rng(6).standard_normal((4, 7, 3))
     r = np.random.default_rng(7).standard_normal((4, 7, 3))
-    res = horn.coplanarity(l, r, b[:, None], R[:, None])
+    res = horn.coplanarity_residual(l, r, b[:, None], R[:, None])
     assert res.shape == (4, 7)
     for k in range(4):
-        assert np.array_equal(res[k], horn.coplanarity(l[k], r[k], b[k], R[k]))
+        assert np.array_equal(res[k], horn.coplanarity_residual(l[k], r[k], b[k], R[k]))

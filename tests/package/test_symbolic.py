@@ -14,7 +14,7 @@ def test_symbolic_rotation_is_a_rotation_for_every_quaternion():
 
 def test_quaternion_form_reaches_half_turns_and_matches_the_numeric_one():
     q = (0, 1, -2, 3)  # w = 0: a half-turn about (1, -2, 3)
-    R = hs.rotation(q)
+    R = hs.rotation_from_quaternion(q)
     assert R.trace() == -1
     assert np.allclose(np.array(R.tolist(), dtype=float), horn.rotation_from_quaternion(q))
     assert np.allclose(np.array(R.tolist(), dtype=float), horn.flip([1, -2, 3]))

@@ -14,7 +14,7 @@ import pytest
 
 from horn import statements
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "book"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "book"))
 import proofs  # noqa: E402
 
 FLOAT_LITERAL = re.compile(r"(?<![\w.])\d+\.\d*|(?<![\w.])\d+e-?\d+|(?<![\w.])\.\d+")

@@ -10,14 +10,14 @@ This is the method of OpenCV's ``decomposeEssentialMat`` and of COLMAP.
 """
 import numpy as np
 
-from ._array import DEFAULT_TOL, matmul
-from .baseline import _prepare
+from . import _elementwise as ew
+from . import _validate as v
 from .solutions import Solutions
 
 _W = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 
 
-def svd_decompose(E, tol=DEFAULT_TOL, check=True):
+def svd_decompose(E, tol=v.DEFAULT_TOL, check=True):
     """The two decompositions of ``E`` by the singular value decomposition.
 
     Parameters
@@ -40,17 +40,16 @@ def svd_decompose(E, tol=DEFAULT_TOL, check=True):
     >>> np.allclose(s.b, h.b) and np.allclose(s.R, h.R)
     True
     """
-    _, s, En = _prepare(E, tol, check)
-    U, S, Vt = np.linalg.svd(En)
+    x, _, e, lead, _ = v.essential_rows(E, tol, check)
+    U, S, Vt = np.linalg.svd(x.T.reshape(lead + (3, 3)))
     U[..., :, 2] *= np.where(np.linalg.det(U) < 0, -1.0, 1.0)[..., None]
     Vt[..., 2, :] *= np.where(np.linalg.det(Vt) < 0, -1.0, 1.0)[..., None]
     b = (0.5 * (S[..., 0] + S[..., 1]))[..., None] * U[..., :, 2]
-    Ra = matmul(matmul(U, _W.T), Vt)   # pairs with +b
-    Rb = matmul(matmul(U, _W), Vt)     # pairs with -b
-    k = np.argmax(np.abs(b), axis=-1)[..., None]
-    neg = np.take_along_axis(b, k, axis=-1) < 0
-    b = np.where(neg, -b, b)
+    Ra = ew.matmul(ew.matmul(U, _W.T), Vt)   # pairs with +b
+    Rb = ew.matmul(ew.matmul(U, _W), Vt)     # pairs with -b
+    flipped = ew.sign_rule(b)
+    neg = (flipped != b).any(axis=-1)[..., None]
     Rp = np.where(neg[..., None], Rb, Ra)
     Rm = np.where(neg[..., None], Ra, Rb)
-    b = s[..., 0] * b
+    b, _ = v.unscaled(flipped, e.reshape(lead + (1,)), "b", (-1,))
     return Solutions(b=np.stack([b, -b], axis=-2), R=np.stack([Rp, Rm], axis=-3))

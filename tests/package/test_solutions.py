@@ -8,6 +8,7 @@ from conftest import baselines, match, rotations, scales
 
 @given(baselines, rotations)
 def test_decompose_round_trips(b, R):
+    """Both solutions rebuild E, and one of them is the pose E was made from."""
     sol = horn.decompose(horn.essential(b, R))
     assert match(sol, b, R) < 1e-12
     for sb, sR in zip(*sol):
@@ -24,7 +25,7 @@ def test_decompose_at_extreme_scales(b, R, k):
 
 def test_decompose_when_the_determinant_is_exactly_zero():
     E, b, R = horn.random_essential(11, size=2000)
-    exact = np.linalg.det(E) == 0.0
+    exact = horn.det(E) == 0.0
     assert exact.sum() > 300  # about a quarter of them
     sol = horn.decompose(E[exact])
     for k in range(int(exact.sum())):
@@ -44,7 +45,7 @@ def test_a_stack_is_exactly_a_loop_and_does_not_mix_members():
 @given(baselines, rotations)
 def test_solutions_order_and_minus_E(b, R):
     E = horn.essential(b, R)
-    sol = horn.solutions(E)
+    sol = horn.four_solutions(E)
     assert sol.b.shape == (4, 3) and sol.R.shape == (4, 3, 3)
     two = horn.decompose(E)
     assert np.array_equal(sol.b[:2], two.b) and np.array_equal(sol.R[:2], two.R)
@@ -105,8 +106,7 @@ def test_random_rotation_is_uniform_enough():
 
 
 def test_chunked_stacks_are_exactly_a_loop_and_report_the_right_member(monkeypatch):
-    import importlib
-    monkeypatch.setattr(importlib.import_module("horn.solutions"), "CHUNK", 7)   # the module, not the function
+    monkeypatch.setattr(horn.solutions, "CHUNK", 7)
     E, _, _ = horn.random_essential(13, size=50)
     sol = horn.decompose(E)
     for k in range(50):
@@ -118,3 +118,56 @@ def test_chunked_stacks_are_exactly_a_loop_and_report_the_right_member(monkeypat
     E[23] = 0
     with pytest.raises(ValueError, match=r"zero matrix.*\(23,\)"):
         horn.decompose(E)
+
+
+def _hypotheses():
+    """A stack as batched RANSAC makes it: mostly essential matrices, and some that are not."""
+    E = horn.random_essential(14, size=(4, 5)).E * np.logspace(-100, 100, 20).reshape(4, 5, 1, 1)
+    E[0, 1] = np.eye(3)                      # not essential
+    E[1, 2] = 0                              # the zero matrix
+    E[2, 3, 1, 1] = np.nan                   # a NaN
+    E[3, 0] += 1e-6 * np.abs(E[3, 0]).max()  # essential only to 1e-6
+    return E
+
+
+@pytest.mark.parametrize("f", [horn.decompose, horn.four_solutions])
+def test_per_member_results_are_the_raising_call_on_the_valid_members(f):
+    E = _hypotheses()
+    got = f(E, invalid="nan")
+    assert isinstance(got, horn.MaskedSolutions) and got.valid.shape == (4, 5)
+    assert (~got.valid).sum() == 4 and not got.valid[0, 1] and not got.valid[1, 2] and not got.valid[2, 3]
+    assert not got.valid[3, 0] and f(E[3, 0], tol=1e-5).b.shape[-2] in (2, 4)
+    assert np.isnan(got.b[~got.valid]).all() and np.isnan(got.R[~got.valid]).all()
+    want = f(E[got.valid])
+    assert np.array_equal(got.b[got.valid], want.b) and np.array_equal(got.R[got.valid], want.R)
+    for i, j in zip(*np.nonzero(got.valid)):                        # and what a single matrix gives
+        one = f(E[i, j])
+        assert np.array_equal(got.b[i, j], one.b) and np.array_equal(got.R[i, j], one.R)
+    with pytest.raises(ValueError, match=r"NaN or infinite entries \(first at stack index \(2, 3\)\)"):
+        f(E)
+    E[2, 3] = 1.0
+    with pytest.raises(ValueError, match=r"zero matrix \(first at stack index \(1, 2\)\)"):
+        f(E)
+    E[1, 2] = 1.0
+    with pytest.raises(ValueError, match=r"not an essential matrix.*\(first at stack index \(0, 1\)\)"):
+        f(E)
+
+
+def test_per_member_of_one_matrix_and_of_an_empty_stack():
+    bad = horn.decompose(np.eye(3), invalid="nan")
+    assert not bad.valid and np.isnan(bad.b).all()
+    good = horn.decompose(horn.random_essential(0).E, invalid="nan")
+    assert good.valid and np.array_equal(good.b, horn.decompose(horn.random_essential(0).E).b)
+    assert horn.decompose(np.zeros((0, 3, 3)), invalid="nan").valid.shape == (0,)
+    with pytest.raises(ValueError, match="invalid must be one of 'raise', 'nan'"):
+        horn.decompose(np.eye(3), invalid="mask")
+
+
+def test_decompose_over_a_chunked_dask_array_equals_the_in_memory_call():
+    import dask.array as da
+    E = horn.random_essential(15, size=10_000).E
+    lazy = da.from_array(E, chunks=(1_000, 3, 3))
+    b = lazy.map_blocks(lambda block: horn.decompose(block).b, chunks=(1_000, 2, 3), dtype=float)
+    R = lazy.map_blocks(lambda block: horn.decompose(block).R, new_axis=3, chunks=(1_000, 2, 3, 3), dtype=float)
+    want = horn.decompose(E)
+    assert np.array_equal(b.compute(), want.b) and np.array_equal(R.compute(), want.R)

@@ -1,0 +1,90 @@
+"""3-vector and 3x3 operations on ``(..., 3)`` and ``(..., 3, 3)`` arrays, written elementwise.
+
+Never through ``matmul`` or a reduction, so each member of a stack is computed by the same
+sequence of floating-point operations as it would be on its own.  The cross product, the
+column cross products, the determinant and the sign rule are those of :mod:`horn._kernel`,
+applied to the components.
+"""
+import numpy as np
+
+from . import _kernel
+
+
+def components(v):
+    """The three components of (..., 3) vectors."""
+    return v[..., 0], v[..., 1], v[..., 2]
+
+
+def entries(A):
+    """The nine entries of (..., 3, 3) matrices, row by row, in the layout of :mod:`horn._kernel`."""
+    return [A[..., i, j] for i in range(3) for j in range(3)]
+
+
+def vector(parts):
+    """(..., 3) vectors from three components."""
+    return np.stack(np.broadcast_arrays(*parts), axis=-1)
+
+
+def matrix(parts):
+    """(..., 3, 3) matrices from nine entries, row by row."""
+    parts = np.broadcast_arrays(*parts)
+    return np.stack(parts, axis=-1).reshape(parts[0].shape + (3, 3))
+
+
+def dot(u, v):
+    """u . v over the last axis."""
+    return _kernel.dot(components(u), components(v))
+
+
+def cross(u, v):
+    """u x v over the last axis."""
+    return vector(_kernel.cross(components(u), components(v)))
+
+
+def matmul(A, B):
+    """A B for stacks of 3x3 matrices."""
+    return (A[..., :, 0, None] * B[..., None, 0, :]
+            + A[..., :, 1, None] * B[..., None, 1, :]
+            + A[..., :, 2, None] * B[..., None, 2, :])
+
+
+def matvec(A, v):
+    """A v for stacks of 3x3 matrices and 3-vectors."""
+    return A[..., :, 0] * v[..., 0, None] + A[..., :, 1] * v[..., 1, None] + A[..., :, 2] * v[..., 2, None]
+
+
+def outer(u, v):
+    """u v^T over the last axis."""
+    return u[..., :, None] * v[..., None, :]
+
+
+def transpose(A):
+    """A^T for stacks of matrices."""
+    return np.swapaxes(A, -1, -2)
+
+
+def trace(A):
+    """Trace of stacks of 3x3 matrices."""
+    return A[..., 0, 0] + A[..., 1, 1] + A[..., 2, 2]
+
+
+def det(A):
+    """Determinant of stacks of 3x3 matrices, as the triple product of the columns."""
+    return _kernel.det(entries(A))
+
+
+def column_crosses(A):
+    """Rows ``e2 x e3``, ``e3 x e1``, ``e1 x e2`` of stacks of 3x3 matrices (the adjugate)."""
+    return np.stack([vector(c) for c in _kernel.column_crosses(entries(A))], axis=-2)
+
+
+def skew(b):
+    """The matrix ``B`` of ``v -> b x v`` for (..., 3) vectors."""
+    b1, b2, b3 = components(b)
+    z = np.zeros_like(b1)
+    return matrix([z, -b3, b2, b3, z, -b1, -b2, b1, z])
+
+
+def sign_rule(b):
+    """``b`` flipped so that its component of largest magnitude is positive (ties: lower index)."""
+    return vector(_kernel.sign_rule(components(b)))

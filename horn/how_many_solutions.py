@@ -1,0 +1,221 @@
+"""Chapter *How many solutions* (section 2.5): depths along the rays and positive solutions.
+
+For each ray pair, eq 1 says ``alpha l = b + beta r'`` with ``r' = R r``.  A
+solution is *positive* when every ``alpha`` and every ``beta`` is positive: the
+scene point lies in front of both cameras.  With exact data from a real
+configuration at least one of the four combinations of :func:`horn.four_solutions`
+is positive.
+"""
+from typing import NamedTuple
+
+import numpy as np
+
+from . import _elementwise as ew
+from . import _validate as v
+from .solutions import MaskedSolutions, four_solutions
+
+
+class Depths(NamedTuple):
+    """Distances along the rays, in units of the ray vectors' lengths (eq 1)."""
+
+    alpha: np.ndarray
+    """Along the left ray ``l``."""
+    beta: np.ndarray
+    """Along the rotated right ray ``r' = R r``."""
+
+
+def _terms(l, r, b, R):
+    """Eq 1 on scaled vectors: ``l``, ``R r``, ``b`` each scaled by a power of two, their exponents,
+    ``n = l x R r`` and the numerators of alpha and beta (whose signs are those of alpha and beta)."""
+    (ln, el), (rn, er), (bn, eb) = v.scaled(l, (-1,)), v.scaled(r, (-1,)), v.scaled(b, (-1,))
+    rn = ew.matvec(R, rn)
+    n = ew.cross(ln, rn)
+    return el[..., 0], er[..., 0], eb[..., 0], ew.dot(n, n), ew.dot(ew.cross(bn, rn), n), ew.dot(ew.cross(bn, ln), n)
+
+
+def _in_front(l, r, b, R):
+    """The one in-front test: ``alpha > 0`` and ``beta > 0``; a pair with zero parallax is not in front."""
+    _, _, _, nn, a, c = _terms(l, r, b, R)
+    return (nn > 0) & (a > 0) & (c > 0)
+
+
+def depths(l, r, b, R):
+    """``alpha`` and ``beta`` of eq 1, ``alpha l = b + beta R r``, for each ray pair.
+
+    Where the rays do not meet exactly, these are the least-squares values,
+    the ones that minimize ``|alpha l - b - beta R r|``:
+    ``alpha = (b x r') . (l x r') / |l x r'|^2`` and
+    ``beta = (b x l) . (l x r') / |l x r'|^2``.
+
+    Parameters
+    ----------
+    l : array_like, shape (..., 3)
+        Left rays in left camera coordinates.
+    r : array_like, shape (..., 3)
+        Right rays in right camera coordinates.
+    b : array_like, shape (..., 3)
+    R : array_like, shape (..., 3, 3)
+        A rotation.  Leading dimensions broadcast: ``n`` rays ``(n, 3)`` with one pose.
+
+    Returns
+    -------
+    Depths
+        ``alpha`` and ``beta``, each of the broadcast shape (...).
+
+    Raises
+    ------
+    ValueError
+        If a ray is zero, or a pair of rays is parallel under the pose (zero parallax: a point
+        on the baseline, whose depths are not fixed), naming the first such pair.  Counting the
+        pairs in front (:func:`count_positive`) does not raise for those: it counts them as not
+        in front.
+
+    Examples
+    --------
+    >>> P = np.array([0.5, 0.2, 4.0]); b = np.array([1.0, 0, 0])
+    >>> d = depths(P / P[2], (P - b) / P[2], b, np.eye(3))
+    >>> np.allclose(d, (4.0, 4.0))
+    True
+    """
+    l = v.vectors(l, "l", nonzero="a zero ray has no direction")
+    r = v.vectors(r, "r", nonzero="a zero ray has no direction")
+    b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    el, er, eb, nn, a, c = _terms(l, r, b, R)
+    v.require(nn == 0, "a left ray and its rotated right ray are parallel (zero parallax){at}, "
+                       "so their depths are not fixed")
+    with np.errstate(all="ignore"):
+        alpha, _ = v.unscaled(a / nn, eb - el, "alpha", ())
+        beta, _ = v.unscaled(c / nn, eb - er, "beta", ())
+    return Depths(alpha, beta)
+
+
+def is_positive(l, r, b, R):
+    """Whether every ray pair lies in front of both cameras (all ``alpha``, ``beta`` > 0).
+
+    Parameters
+    ----------
+    l, r : array_like, shape (..., n, 3)
+        ``n`` ray pairs (left rays in left coordinates, right rays in right ones).
+    b : array_like, shape (..., 3)
+    R : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    positive : bool or ndarray of bool, shape (...)
+        A pair with zero parallax counts as not in front.
+
+    Examples
+    --------
+    >>> scene = synthetic_scene(np.random.default_rng(0), 8)
+    >>> bool(is_positive(scene.l, scene.r, scene.b, scene.R))
+    True
+    >>> bool(is_positive(scene.l, scene.r, -scene.b, scene.R))
+    False
+    """
+    l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
+    b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    return _in_front(l, r, b[..., None, :], R[..., None, :, :]).all(axis=-1)
+
+
+def _front_of_four(E, l, r, tol, check, invalid):
+    """The four solutions and, for each, which ray pairs it puts in front: shape (..., 4, n)."""
+    l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
+    sol = four_solutions(E, tol, check, invalid)
+    with np.errstate(invalid="ignore"):            # invalid members are NaN: nothing is in front
+        front = _in_front(l[..., None, :, :], r[..., None, :, :], sol.b[..., :, None, :], sol.R[..., :, None, :, :])
+    return sol, front
+
+
+def count_positive(E, l, r, tol=v.DEFAULT_TOL, check=True):
+    """For each of the four solutions of ``E``, how many ray pairs it puts in front of both cameras.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+    l, r : array_like, shape (..., n, 3)
+        Leading dimensions broadcast with those of ``E``.
+    tol, check
+        As in :func:`horn.decompose`.
+
+    Returns
+    -------
+    counts : ndarray of int, shape (..., 4)
+        In the order of :func:`horn.four_solutions`.  A solution is the paper's
+        *positive* solution when its count is ``n``.  A pair with zero parallax (a point on
+        the baseline) counts as not in front, as in OpenCV's ``recoverPose``.
+
+    Examples
+    --------
+    >>> scene = synthetic_scene(np.random.default_rng(1), 10)
+    >>> count_positive(scene.E, scene.l, scene.r)
+    array([10,  0,  0,  0])
+    """
+    return _front_of_four(E, l, r, tol, check, "raise")[1].sum(axis=-1)
+
+
+def positive_solution(E, l, r, strict=True, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
+    """The solution of ``E`` (of the four, :func:`horn.four_solutions`) that puts the points in front of both cameras.
+
+    Parameters
+    ----------
+    E : array_like, shape (..., 3, 3)
+    l, r : array_like, shape (..., n, 3)
+        Corresponding rays, left in left coordinates and right in right ones.  Leading
+        dimensions broadcast with each other and with those of ``E``; ``n`` is that of the
+        broadcast.
+    strict : bool
+        True: exactly one of the four must be positive (every ray pair in front),
+        as for exact data.  False: take the solution with the most ray pairs in
+        front, as for noisy data; that best count must be unique.
+    tol, check
+        As in :func:`horn.decompose`.
+    invalid : {"raise", "nan"}
+        As in :func:`horn.decompose`: with ``"nan"`` a member with no qualifying or with tied
+        solutions, or a bad ``E``, gives NaN and ``valid`` False instead of an error.  Bad rays
+        always raise.
+
+    Returns
+    -------
+    (b, R) or MaskedSolutions
+        ``b`` of shape (..., 3) and ``R`` of shape (..., 3, 3); with ``invalid="nan"`` also
+        ``valid``.
+
+    Raises
+    ------
+    ValueError
+        When no solution qualifies, or when two solutions tie, naming the member.
+
+    Examples
+    --------
+    >>> scene = synthetic_scene(np.random.default_rng(2), 12)
+    >>> b, R = positive_solution(scene.E, scene.l, scene.r)
+    >>> np.allclose(b, scene.b) and np.allclose(R, scene.R)
+    True
+    """
+    if not isinstance(strict, (bool, np.bool_)):
+        raise ValueError(f"strict must be True or False, got {strict!r}")
+    invalid = v.option(invalid, "invalid", v.INVALID)
+    sol, front = _front_of_four(E, l, r, tol, check, invalid)
+    counts = front.sum(axis=-1)
+    n = front.shape[-1]
+    best = counts.max(axis=-1)
+    lead = best.shape
+    if strict:
+        problems = [(best < n, f"no solution puts all {n} ray pairs in front of both cameras{{at}}; "
+                               "use strict=False for noisy data")]
+    else:
+        problems = [(best == 0, "no solution puts any ray pair in front of both cameras{at}")]
+    problems.append(((counts == best[..., None]).sum(axis=-1) > 1,
+                     "more than one solution puts the most ray pairs in front of both cameras{at}"))
+    if invalid == "nan":
+        problems = [(bad & sol.valid, message) for bad, message in problems]
+    valid = v.settle(problems, lead, invalid)
+    k = np.argmax(counts, axis=-1)[..., None]
+    b = np.take_along_axis(np.broadcast_to(sol.b, lead + (4, 3)), k[..., None], axis=-2)[..., 0, :]
+    R = np.take_along_axis(np.broadcast_to(sol.R, lead + (4, 3, 3)), k[..., None, None], axis=-3)[..., 0, :, :]
+    if valid is None:
+        return b, R
+    valid = valid & np.broadcast_to(sol.valid, lead)
+    b[~valid] = np.nan
+    R[~valid] = np.nan
+    return MaskedSolutions(b, R, valid)

@@ -1,0 +1,87 @@
+"""horn.essential_matrix: the constraints on an essential matrix and the check that decompose makes."""
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+
+import horn
+from conftest import baselines, rotations, scales
+
+
+@given(baselines, rotations, scales)
+def test_every_essential_matrix_has_small_residuals_at_any_scale(b, R, k):
+    res = horn.essential_residual(k * horn.essential(b, R))
+    assert res.det < 1e-13 and res.cubic < 1e-13 and res.rank_one < 1e-13
+    assert horn.is_essential(k * horn.essential(b, R))
+
+
+@given(baselines, rotations, scales)
+def test_residuals_are_scale_free(b, R, k):
+    M = horn.essential(b, R) + 0.1 * R
+    a, c = horn.essential_residual(M), horn.essential_residual(k * M)
+    assert all(np.isclose(x, y, rtol=1e-12) for x, y in zip(a, c))
+
+
+def test_non_essential_matrices_are_rejected():
+    for M in (np.eye(3), np.diag([1.0, 0.5, 0.0]), np.diag([1.0, 0.0, 0.0]), horn.random_rotation(1)):
+        assert not horn.is_essential(M)
+    # det E = 0 alone is not enough: singular values (1, 0.5, 0) fail the cubic constraint.
+    res = horn.essential_residual(np.diag([1.0, 0.5, 0.0]))
+    assert res.det == 0 and res.cubic > 0.1 and res.rank_one > 0.1
+
+
+def test_tolerance_is_respected():
+    E = horn.essential([0.0, 0.0, 1.0], np.eye(3)) + np.diag([0, 0, 1e-6])
+    res = horn.essential_residual(E)
+    assert 1e-7 < max(res) < 1e-5
+    assert not horn.is_essential(E) and horn.is_essential(E, tol=1e-5)
+
+
+def test_residual_of_a_stack_is_per_member():
+    E = np.stack([horn.random_essential(2).E, np.eye(3)])
+    ok = horn.is_essential(E)
+    assert ok.tolist() == [True, False]
+
+
+#: Rank-2 matrices U diag(1, t, 0) V^T: det E = 0, singular values unequal unless t = 1.
+rank_two = st.tuples(st.floats(0.0, 1.0), rotations, rotations)
+
+
+@given(rank_two)
+def test_the_rank_one_residual_is_at_least_the_cubic_one_when_det_is_zero(m):
+    t, U, V = m
+    E = U @ np.diag([1.0, t, 0.0]) @ V.T
+    res = horn.essential_residual(E)
+    cubic = (1 - t * t) / (1 + t * t)              # the cubic residual of diag(1, t, 0)
+    assert res.cubic == pytest.approx(cubic, abs=1e-14)
+    assert res.rank_one >= cubic - 1e-14
+    assert res.rank_one <= 2 * cubic + 1e-14
+
+
+def test_the_rank_one_residual_equals_the_cubic_one_on_aligned_matrices():
+    for t in (0.0, 0.3, 0.9, 1 - 1e-9):
+        res = horn.essential_residual(np.diag([1.0, t, 0.0]))
+        assert res.rank_one == pytest.approx(res.cubic, rel=1e-6)
+
+
+def test_the_check_resolves_first_order_defects_where_the_scalar_constraint_cannot():
+    """The scalar (Tr EE^T)^2 - 2 Tr((EE^T)^2) is second order in the defect: its square root is rounding noise
+    of about 1e-8 on exact matrices, while the rank-one residual stays at rounding level."""
+    E = horn.random_essential(20, size=2000).E
+    M = np.einsum("...ij,...kj->...ik", E, E)
+    t1 = np.trace(M, axis1=-2, axis2=-1)
+    scalar = np.sqrt(np.abs(t1 ** 2 - 2 * np.einsum("...ij,...ji->...", M, M))) / t1
+    res = horn.essential_residual(E)
+    assert scalar.max() > 1e-9 and res.rank_one.max() < 1e-14
+    assert horn.is_essential(E).all()
+
+
+@given(baselines, rotations, st.floats(1e-9, 1e-3))
+def test_is_essential_is_what_decompose_accepts(b, R, eps):
+    E = horn.essential(b, R) + eps * np.linalg.norm(b) * np.diag([1.0, -0.5, 0.25])
+    for tol in (1e-8, 1e-6, 1e-4):
+        try:
+            horn.decompose(E, tol=tol)
+            accepted = True
+        except ValueError:
+            accepted = False
+        assert accepted == bool(horn.is_essential(E, tol=tol))

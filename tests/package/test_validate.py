@@ -1,0 +1,222 @@
+"""horn._validate, the one validation layer: every public function says what is wrong with bad input and which
+stack member, accepts lists and integers, never warns and never returns NaN or inf silently."""
+import datetime
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import given, strategies as st
+from hypothesis.extra.numpy import arrays
+
+import horn
+
+E_FUNCS = [horn.decompose, horn.four_solutions, horn.baseline_from_essential, horn.baseline_outer,
+           horn.svd_decompose, horn.essential_residual, horn.is_essential]
+
+
+@pytest.mark.parametrize("f", E_FUNCS)
+@pytest.mark.parametrize("shape", [(3,), (3, 4), (4, 3), (2, 2), (9,), (2, 3, 2)])
+def test_wrong_shape(f, shape):
+    with pytest.raises(ValueError, match=r"shape \(\.\.\., 3, 3\)"):
+        f(np.ones(shape))
+
+
+@pytest.mark.parametrize("f", E_FUNCS)
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+def test_nan_and_inf(f, bad):
+    E = np.stack([horn.random_essential(0).E] * 3)
+    E[2, 1, 1] = bad
+    with pytest.raises(ValueError, match=r"NaN or infinite entries \(first at stack index \(2,\)\)"):
+        f(E)
+
+
+@pytest.mark.parametrize("f", E_FUNCS)
+def test_zero_matrix(f):
+    with pytest.raises(ValueError, match="zero matrix has no baseline and no rotation"):
+        f(np.zeros((3, 3)))
+
+
+@pytest.mark.parametrize("f", [horn.decompose, horn.four_solutions, horn.baseline_from_essential, horn.svd_decompose])
+def test_not_essential_and_the_way_to_skip_the_check(f):
+    M = horn.random_essential(1).E + 1e-3 * np.eye(3)
+    with pytest.raises(ValueError, match="not an essential matrix within tol=1e-08.*check=False"):
+        f(M)
+    out = f(M, check=False)
+    assert np.all(np.isfinite(out[0] if isinstance(out, tuple) else out))
+    f(M, tol=1e-2)
+
+
+def test_not_essential_names_the_member():
+    E = horn.random_essential(2, size=4).E
+    E[3] = np.eye(3)
+    with pytest.raises(ValueError, match=r"stack index \(3,\)"):
+        horn.decompose(E)
+
+
+@pytest.mark.parametrize("bad", ["abc", [[1, 2], [3]], 1j * np.eye(3), np.eye(3, dtype=bool), None])
+def test_not_numbers(bad):
+    with pytest.raises(ValueError):
+        horn.decompose(bad)
+
+
+def test_lists_and_integers_are_accepted():
+    E = [[0, 0, 0], [0, 0, -1], [0, 1, 0]]  # b = (1, 0, 0), R = I
+    sol = horn.decompose(E)
+    assert np.allclose(sol.b[0], [1, 0, 0]) and np.allclose(sol.R[0], np.eye(3))
+    assert np.array_equal(horn.decompose(np.array(E, dtype=np.int32)).R, sol.R)
+    assert np.array_equal(horn.decompose(np.array(E, dtype=np.float32)).R, sol.R)
+
+
+def test_empty_stack():
+    sol = horn.decompose(np.zeros((0, 3, 3)))
+    assert sol.b.shape == (0, 2, 3) and sol.R.shape == (0, 2, 3, 3)
+
+
+@pytest.mark.parametrize("call", [
+    lambda v: horn.skew(v), lambda v: horn.flip(v), lambda v: horn.rodrigues(v, 1.0),
+    lambda v: horn.essential(v, np.eye(3)),
+])
+def test_vector_inputs(call):
+    with pytest.raises(ValueError, match=r"shape \(\.\.\., 3\)"):
+        call([1.0, 2.0])
+    with pytest.raises(ValueError, match="NaN"):
+        call([1.0, np.nan, 0.0])
+
+
+@pytest.mark.parametrize("call", [lambda v: horn.flip(v), lambda v: horn.rodrigues(v, 1.0)])
+def test_zero_direction(call):
+    with pytest.raises(ValueError, match="zero vector has no direction"):
+        call([0, 0, 0])
+
+
+def test_rodrigues_angle():
+    with pytest.raises(ValueError, match="angle"):
+        horn.rodrigues([1, 0, 0], np.nan)
+
+
+def test_scene_needs_overlapping_views():
+    with pytest.raises(ValueError, match="too few points"):
+        horn.synthetic_scene(0, 10, b=[0, 0, 1], R=horn.rodrigues([0, 1, 0], np.pi))
+
+
+def test_inputs_are_never_modified():
+    E, b, R = horn.random_essential(3, size=4)
+    for M in (E, E[0], E[:1]):
+        before = M.copy()
+        horn.decompose(M), horn.four_solutions(M), horn.baseline_from_essential(M), horn.essential_residual(M)
+        assert np.array_equal(M, before)
+
+
+@pytest.mark.parametrize("angle", [0.5j, "0.5", True, datetime.datetime(2026, 1, 1), None, [np.nan]])
+def test_rodrigues_refuses_an_angle_that_is_not_a_real_number(angle):
+    with pytest.raises(ValueError, match="angle (must hold real numbers|contains NaN)"):
+        horn.rodrigues([1, 0, 0], angle)
+
+
+TOL_FUNCS = [lambda t: horn.decompose(horn.random_essential(0).E, tol=t),
+             lambda t: horn.is_essential(np.eye(3), tol=t),
+             lambda t: horn.unskew(horn.skew([1, 2, 3]), tol=t),
+             lambda t: horn.essential([1, 0, 0], np.eye(3), tol=t),
+             lambda t: horn.baseline_outer(horn.random_essential(0).E, tol=t)]
+
+
+@pytest.mark.parametrize("f", TOL_FUNCS)
+@pytest.mark.parametrize("tol", [None, "1e-8", -1e-8, np.nan, True, 1j])
+def test_a_bad_tolerance_is_a_value_error(f, tol):
+    with pytest.raises(ValueError, match="tol must be"):
+        f(tol)
+
+
+@pytest.mark.parametrize("kwargs, what", [
+    ({"depth": (0, 0)}, "depth"), ({"depth": (-5, -1)}, "depth"), ({"depth": (3, 2)}, "depth"),
+    ({"depth": 4.0}, "depth"), ({"n": 2.5}, "n must be"), ({"n": 0}, "n must be"), ({"n": True}, "n must be"),
+    ({"fov": 0}, "fov"), ({"R": 1e200 * np.diag([1.0, 2.0, 3.0])}, "not orthonormal")])
+def test_synthetic_scene_checks_its_arguments(kwargs, what):
+    with pytest.raises(ValueError, match=what):
+        horn.synthetic_scene(0, **{"n": 5, **kwargs})
+
+
+@pytest.mark.parametrize("size", [1.5, True, (2, 1.5), -1, "3"])
+def test_random_rotation_checks_the_size(size):
+    with pytest.raises(ValueError, match="size must be"):
+        horn.random_rotation(0, size=size)
+
+
+def test_a_huge_non_rotation_is_refused_not_passed_by_nan():
+    M = np.array([[1.0, 2, 0], [0, 1, 0], [0, 0, 1]])
+    for R in (1e200 * M, 1e300 * M, np.full((3, 3), np.nan)):
+        with pytest.raises(ValueError, match="not orthonormal|NaN"):
+            horn.essential([1, 0, 0], R)
+
+
+def test_unskew_names_the_member():
+    B = horn.skew(np.ones((4, 3)))
+    B[2, 0, 0] = 1.0
+    with pytest.raises(ValueError, match=r"not skew-symmetric.*\(first at stack index \(2,\)\)"):
+        horn.unskew(B)
+    assert np.array_equal(horn.unskew(horn.skew([3e300, -1e-300, 2.0])), [3e300, -1e-300, 2.0])
+
+
+@pytest.mark.parametrize("call", [lambda m: horn.decompose(m), lambda m: horn.essential_residual(m),
+                                  lambda m: horn.skew(m[0]), lambda m: horn.cofactors(m),
+                                  lambda m: horn.count_positive(horn.random_essential(0).E, m, m)])
+def test_masked_arrays_are_refused(call):
+    m = np.ma.masked_array(horn.random_essential(0).E, mask=np.eye(3, dtype=bool))
+    with pytest.raises(ValueError, match="masked array"):
+        call(m)
+
+
+def test_cofactors_and_coplanarity_do_not_overflow_in_between():
+    assert np.array_equal(horn.cofactors(np.full((3, 3), 1e200)), np.zeros((3, 3)))
+    l, b, r = np.array([0, 0, 1.0]), np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
+    assert horn.coplanarity_residual(1e-200 * l, 1e200 * r, 1e200 * b, np.eye(3)) == pytest.approx(1e200, rel=1e-15)
+    assert horn.coplanarity_residual(1e260 * l, 1e-200 * r, 1e-200 * b, np.eye(3)) == pytest.approx(1e-140, rel=1e-15)
+    with pytest.raises(ValueError, match="too large for float64"):
+        horn.coplanarity_residual(1e200 * l, 1e200 * r, b, np.eye(3))
+
+
+def test_decompose_of_a_result_too_large_raises_and_names_the_member():
+    E = horn.essential([1.0, 0, 0], horn.rodrigues([1, 0, 0], np.pi / 4))     # entries 0.707 |b|
+    E = E * (1.7 / np.abs(E).max()) * 1e308
+    stack = np.stack([horn.random_essential(0).E, E])
+    for f in (horn.decompose, horn.svd_decompose, horn.four_solutions):
+        with pytest.raises(ValueError, match="too large for float64"):
+            f(E)
+        with pytest.raises(ValueError, match=r"too large for float64.*\(1,\)|\(first at stack index \(1,\)\)"):
+            f(stack)
+
+
+def test_nan_in_a_member_with_huge_entries_raises_without_a_warning():
+    E = np.stack([horn.random_essential(0).E, np.full((3, 3), 1e102)])
+    E[1, 0, 0] = np.nan
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match=r"NaN or infinite entries \(first at stack index \(1,\)\)"):
+            horn.decompose(E)
+
+
+MATRIX_FUNCS = [horn.decompose, horn.four_solutions, horn.baseline_from_essential, horn.baseline_outer,
+                horn.baseline_from_columns, horn.svd_decompose, horn.essential_residual, horn.is_essential,
+                horn.cofactors, horn.column_crosses, horn.det, horn.nearest_essential, horn.nearest_rotation,
+                lambda E: horn.decompose(E, check=False), lambda E: horn.decompose(E, invalid="nan"),
+                lambda E: horn.baseline_from_essential(E, check=False), lambda E: horn.unskew(E, tol=1e300),
+                lambda E: horn.rotation_from_essential(E, horn.baseline_from_essential(E, check=False), check=False)]
+
+#: Matrices with entries of any magnitude float64 has, zeros, and now and then a NaN or an inf.
+wild = arrays(np.float64, (3, 3), elements=st.one_of(
+    st.floats(allow_nan=False, allow_infinity=False), st.sampled_from([0.0, np.nan, np.inf, 1e-310, 1.7e308])))
+
+
+@pytest.mark.parametrize("f", MATRIX_FUNCS)
+@given(E=wild)
+def test_any_matrix_gives_a_finite_result_or_a_value_error_and_never_a_warning(f, E):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            out = f(E)
+        except ValueError:
+            return
+    for part in (out if isinstance(out, tuple) else (out,)):
+        part = np.asarray(part)
+        if part.dtype.kind == "f" and not (isinstance(out, horn.MaskedSolutions) and not out.valid):
+            assert np.isfinite(part).all(), f"{f} returned {part}"
