@@ -9,8 +9,11 @@ On one random stack of N exact essential matrices it times
   * a Python loop over cv2.decomposeEssentialMat,
 and prints matrices per second, the ratios, and the largest rotation and baseline errors
 against the ground truth; then the latency of one matrix for each.  Each timing is the best
-of a few repetitions.  Targets: horn at least 5x the batched SVD method and at least 25x the
-OpenCV loop per matrix, with errors no larger than the SVD method's.
+of a few repetitions.  Two more ratios, each from timings taken in turn in this one run:
+the cost of the essential-matrix check (decompose on a stack of 65,536 with the check over
+without it) and the latency of one matrix against OpenCV's.  Targets: horn at least 5x the
+batched SVD method and at least 25x the OpenCV loop per matrix, with errors no larger than the
+SVD method's; the check at most 1.15x; one matrix at most 2x OpenCV's time.
 """
 import sys
 import time
@@ -27,6 +30,15 @@ def best_of(f, repeat):
         out = f()
         times.append(time.perf_counter() - t)
     return min(times), out
+
+
+def ratio_in_turn(f, g, repeat=25):
+    """Best time of ``f`` over best time of ``g``, the two run in turn so that both see the same machine."""
+    tf, tg = [], []
+    for _ in range(repeat):
+        tf.append(best_of(f, 1)[0])
+        tg.append(best_of(g, 1)[0])
+    return min(tf) / min(tg)
 
 
 def errors(b_est, R_est, b, R):
@@ -70,10 +82,15 @@ def run(N, repeat=3, seed=1990):
         reps = 2000
         t, _ = best_of(lambda: [f() for _ in range(reps)], 3)
         single[name] = t / reps
-    return rows, single
+    stack = E[:65536]
+    ratios = {"check": ratio_in_turn(lambda: horn.decompose(stack), lambda: horn.decompose(stack, check=False))}
+    if "cv2.decomposeEssentialMat loop" in latency:
+        one, cv = latency["horn.decompose"], latency["cv2.decomposeEssentialMat loop"]
+        ratios["one matrix"] = ratio_in_turn(lambda: [one() for _ in range(500)], lambda: [cv() for _ in range(500)])
+    return rows, single, ratios
 
 
-def report(N, rows, single):
+def report(N, rows, single, ratios):
     base = rows["horn.decompose"][0]
     print(f"{N:,} exact essential matrices, one random stack")
     print(f"{'method':34s} {'matrices/s':>12s} {'horn is x faster':>17s} {'max |R - R_true|':>17s} {'max b angle':>12s} {'one matrix':>11s}")
@@ -85,6 +102,11 @@ def report(N, rows, single):
                and rows["horn.decompose"][2] <= max(svd[2], 1e-15))]
     if "cv2.decomposeEssentialMat loop" in rows:
         checks.append(("horn at least 25x the OpenCV loop per matrix", rows["cv2.decomposeEssentialMat loop"][0] / base >= 25))
+    print(f"the essential-matrix check costs {ratios['check']:.3f}x decompose without it (65,536 matrices)")
+    checks.append(("the check at most 1.15x", ratios["check"] <= 1.15))
+    if "one matrix" in ratios:
+        print(f"one matrix: horn.decompose takes {ratios['one matrix']:.2f}x the time of cv2.decomposeEssentialMat")
+        checks.append(("one matrix at most 2x OpenCV's time", ratios["one matrix"] <= 2.0))
     for what, ok in checks:
         print(f"{'met' if ok else 'MISSED'}: {what}")
     return all(ok for _, ok in checks)
@@ -92,5 +114,5 @@ def report(N, rows, single):
 
 if __name__ == "__main__":
     N = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
-    rows, single = run(N)
-    sys.exit(0 if report(N, rows, single) else 1)
+    rows, single, ratios = run(N)
+    sys.exit(0 if report(N, rows, single, ratios) else 1)

@@ -21,19 +21,19 @@ import numpy as np
 
 
 class _Vector:
-    where = staticmethod(np.where)
-    both = staticmethod(np.logical_and)
-    negate = staticmethod(np.logical_not)
     sqrt = staticmethod(np.sqrt)
     abs = staticmethod(np.abs)
 
+    @staticmethod
+    def select(first, second, a, b, c):
+        """Componentwise ``a`` where ``first``, else ``b`` where ``second``, else ``c``."""
+        return tuple(np.where(first, p, np.where(second, q, r)) for p, q, r in zip(a, b, c))
+
 
 class _Scalar:
-    where = staticmethod(lambda c, a, b: a if c else b)
-    both = staticmethod(lambda a, b: a and b)
-    negate = staticmethod(lambda a: not a)
     sqrt = staticmethod(math.sqrt)
     abs = staticmethod(abs)
+    select = staticmethod(lambda first, second, a, b, c: a if first else (b if second else c))
 
 
 VECTOR, SCALAR = _Vector, _Scalar
@@ -62,22 +62,22 @@ def column_crosses(x):
 
 def det(x, crosses=None):
     """``e1 . (e2 x e3)``, from the column cross products when they are at hand."""
-    k1 = cross(columns(x)[1], columns(x)[2]) if crosses is None else crosses[0]
-    return dot(columns(x)[0], k1)
+    k1 = cross((x[1], x[4], x[7]), (x[2], x[5], x[8])) if crosses is None else crosses[0]
+    return dot((x[0], x[3], x[6]), k1)
 
 
 def gram(x):
     """The six distinct entries of ``E E^T``, ``(m00, m11, m22, m01, m02, m12)``."""
-    r0, r1, r2 = x[0:3], x[3:6], x[6:9]
-    return dot(r0, r0), dot(r1, r1), dot(r2, r2), dot(r0, r1), dot(r0, r2), dot(r1, r2)
+    a, b, c, d, e, f, g, h, i = x
+    return (a * a + b * b + c * c, d * d + e * e + f * f, g * g + h * h + i * i,
+            a * d + b * e + c * f, a * g + b * h + c * i, d * g + e * h + f * i)
 
 
 def sign_rule(b, ops=VECTOR):
     """Flip ``b`` so that its component of largest magnitude is positive; ties go to the lower index."""
-    where = ops.where
     a0, a1, a2 = ops.abs(b[0]), ops.abs(b[1]), ops.abs(b[2])
-    lead = where(ops.both(a0 >= a1, a0 >= a2), b[0], where(a1 >= a2, b[1], b[2]))
-    s = where(lead < 0, -1.0, 1.0)
+    lead, = ops.select((a0 >= a1) & (a0 >= a2), a1 >= a2, (b[0],), (b[1],), (b[2],))
+    s = 1.0 - 2.0 * (lead < 0)
     return b[0] * s, b[1] * s, b[2] * s
 
 
@@ -87,17 +87,13 @@ def baseline(g, ops=VECTOR):
     Only the Gram entries ``g`` are needed.  ``b b^T = N = 1/2 Tr(E E^T) I - E E^T``; the row of
     ``N`` with the largest diagonal element ``N_kk`` divided by ``sqrt(N_kk)`` is ``b``.
     """
-    where = ops.where
     m00, m11, m22, m01, m02, m12 = g
     half = 0.5 * (m00 + m11 + m22)
     d0, d1, d2 = half - m00, half - m11, half - m22           # the diagonal of N
-    pick0 = ops.both(d0 >= d1, d0 >= d2)                      # argmax, ties to the lower index
-    pick1 = ops.both(ops.negate(pick0), d1 >= d2)
-    row = (where(pick0, d0, where(pick1, -m01, -m02)),
-           where(pick0, -m01, where(pick1, d1, -m12)),
-           where(pick0, -m02, where(pick1, -m12, d2)))
-    root = ops.sqrt(where(pick0, d0, where(pick1, d1, d2)))
-    return sign_rule((row[0] / root, row[1] / root, row[2] / root), ops)
+    pick0 = (d0 >= d1) & (d0 >= d2)                           # argmax, ties to the lower index
+    n0, n1, n2, nkk = ops.select(pick0, d1 >= d2, (d0, -m01, -m02, d0), (-m01, d1, -m12, d1), (-m02, -m12, d2, d2))
+    root = ops.sqrt(nkk)
+    return sign_rule((n0 / root, n1 / root, n2 / root), ops)
 
 
 def rank_one_residual(g, b, ops=VECTOR):
@@ -140,15 +136,16 @@ def cubic_residual(x, g, ops=VECTOR):
 
 def rotations(x, b, crosses):
     """Eqs 24 and 25: ``R_+ = (C - B E) / (b . b)`` and ``R_- = (C + B E) / (b . b)``, nine rows each."""
-    inv_bb = 1.0 / dot(b, b)
-    Rp, Rm = [None] * 9, [None] * 9
-    for j, e in enumerate(columns(x)):
-        be = cross(b, e)                                      # column j of B E
-        for i in range(3):
-            c = crosses[j][i] * inv_bb                        # C[i, j]: column j of C is crosses[j]
-            v = be[i] * inv_bb
-            Rp[3 * i + j] = c - v
-            Rm[3 * i + j] = c + v
+    s = 1.0 / dot(b, b)
+    c1, c2, c3 = crosses                                      # the columns of C
+    e1, e2, e3 = columns(x)
+    w1, w2, w3 = cross(b, e1), cross(b, e2), cross(b, e3)    # the columns of B E
+    Rp = [(c1[0] - w1[0]) * s, (c2[0] - w2[0]) * s, (c3[0] - w3[0]) * s,
+          (c1[1] - w1[1]) * s, (c2[1] - w2[1]) * s, (c3[1] - w3[1]) * s,
+          (c1[2] - w1[2]) * s, (c2[2] - w2[2]) * s, (c3[2] - w3[2]) * s]
+    Rm = [(c1[0] + w1[0]) * s, (c2[0] + w2[0]) * s, (c3[0] + w3[0]) * s,
+          (c1[1] + w1[1]) * s, (c2[1] + w2[1]) * s, (c3[1] + w3[1]) * s,
+          (c1[2] + w1[2]) * s, (c2[2] + w2[2]) * s, (c3[2] + w3[2]) * s]
     return Rp, Rm
 
 

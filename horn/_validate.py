@@ -64,23 +64,26 @@ def option(value, name, choices):
 
 
 def real_array(x, name, trailing=(), finite=True):
-    """``x`` as a float64 array whose shape ends in ``trailing``; always a new array or a read-only view.
+    """``x`` as a float64 array whose shape ends in ``trailing`` (``x`` itself if it is one already).
 
     Refuses masked arrays, booleans, complex numbers, strings, dates and objects; with
     ``finite``, NaN and inf, naming the first member that holds one.
     """
-    if isinstance(x, np.ma.MaskedArray):
-        raise ValueError(f"{name} is a masked array; pass its data without the masked entries "
-                         "(masked entries would be used as if they were valid)")
-    try:
-        a = np.asarray(x)
-    except Exception as err:  # ragged lists and the like
-        raise ValueError(f"{name} is not an array of numbers: {err}") from None
-    if a.dtype.kind not in "iuf":
-        raise ValueError(f"{name} must hold real numbers, got dtype {a.dtype}")
-    a = a.astype(np.float64, copy=False)
-    want = "(" + ", ".join(["..."] + [str(n) for n in trailing]) + ")"
+    if type(x) is np.ndarray and x.dtype == np.float64:    # the common case: nothing to convert
+        a = x
+    else:
+        if isinstance(x, np.ma.MaskedArray):
+            raise ValueError(f"{name} is a masked array; pass its data without the masked entries "
+                             "(masked entries would be used as if they were valid)")
+        try:
+            a = np.asarray(x)
+        except Exception as err:  # ragged lists and the like
+            raise ValueError(f"{name} is not an array of numbers: {err}") from None
+        if a.dtype.kind not in "iuf":
+            raise ValueError(f"{name} must hold real numbers, got dtype {a.dtype}")
+        a = a.astype(np.float64, copy=False)
     if a.ndim < len(trailing) or a.shape[a.ndim - len(trailing):] != tuple(trailing):
+        want = "(" + ", ".join(["..."] + [str(n) for n in trailing]) + ")"
         raise ValueError(f"{name} must have shape {want}, got {a.shape}")
     if finite:
         axes = tuple(range(a.ndim - len(trailing), a.ndim))
@@ -124,6 +127,8 @@ def real_number(x, name, low=-math.inf, high=math.inf, low_open=False):
 
 def tolerance(tol):
     """A non-negative finite tolerance."""
+    if type(tol) is float and 0.0 <= tol < math.inf:     # the common case, quickly
+        return tol
     return real_number(tol, "tol", 0.0)
 
 

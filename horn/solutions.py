@@ -90,7 +90,7 @@ def decompose(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
     >>> decompose([essential(b, R), np.eye(3)], invalid="nan").valid
     array([ True, False])
     """
-    invalid = v.option(invalid, "invalid", v.INVALID)
+    invalid = invalid if invalid == "raise" else v.option(invalid, "invalid", v.INVALID)
     tol = v.tolerance(tol)
     E = v.matrices(E, finite=False)
     if E.ndim == 2 and invalid == "raise":
@@ -133,21 +133,33 @@ def _decompose_one(E, tol, check):
     """
     flat = E.ravel().tolist()
     s = max(map(abs, flat))
-    if not (s > 0 and all(map(math.isfinite, flat))):
+    if not (s > 0 and (math.isfinite(sum(flat)) or all(map(math.isfinite, flat)))):
         v.settle(v.matrix_problems(np.float64(s if all(map(math.isfinite, flat)) else np.nan), ()), (), "raise")
     e = math.frexp(s)[1]
-    x = [math.ldexp(c, -e) for c in flat]
+    if -1000 < e < 1000:                         # 2**-e and 2**e are floats: multiplying by them is exact
+        down, up = math.ldexp(1.0, -e), math.ldexp(1.0, e)
+        x = [c * down for c in flat]
+    else:
+        x = [math.ldexp(c, -e) for c in flat]
     b, Rp, Rm, res = _kernel.decompose(x, _kernel.SCALAR, check)
     if check and not (res[0] <= tol and res[1] <= tol):
         v.settle([v.essential_problem(np.float64(res[0]), np.float64(res[1]), (), tol)], (), "raise")
-    try:
-        b = [math.ldexp(c, e) for c in b]
-    except OverflowError:
-        b = [math.inf]
-    if not all(map(math.isfinite, b)):
-        v.require(True, "the baseline of E is too large for float64{at}: the entries of E are near 1.8e308")
-    out = np.array(b + [-c for c in b] + Rp + Rm)
+    if -1000 < e < 1000:
+        b = [b[0] * up, b[1] * up, b[2] * up]
+    else:
+        b = [_ldexp(c, e) for c in b]
+        if not all(map(math.isfinite, b)):
+            v.require(True, "the baseline of E is too large for float64{at}: the entries of E are near 1.8e308")
+    out = np.array(b + [-b[0], -b[1], -b[2]] + Rp + Rm)
     return Solutions(b=out[:6].reshape(2, 3), R=out[6:].reshape(2, 3, 3))
+
+
+def _ldexp(c, e):
+    """``c * 2**e`` as a float, inf where it overflows."""
+    try:
+        return math.ldexp(c, e)
+    except OverflowError:
+        return math.inf
 
 
 def four_solutions(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
