@@ -1,32 +1,32 @@
-# Table of contents.  tests/test_book.py checks that it lists exactly the notebooks in book/.
+# Table of contents.  tests/book/test_book.py checks that it lists exactly the notebooks in book/.
 format: jb-book
-root: book/intro
+root: book/00-intro
 parts:
   - caption: Getting started
     chapters:
-      - file: book/notation
-      - file: book/worked-example
+      - file: book/01-notation
+      - file: book/02-worked-example
   - caption: The essential matrix
     chapters:
-      - file: book/coplanarity
-      - file: book/essential-matrix
+      - file: book/03-coplanarity
+      - file: book/04-essential-matrix
   - caption: Recovering the baseline
     chapters:
-      - file: book/baseline
-      - file: book/baseline-columns
+      - file: book/05-baseline
+      - file: book/06-baseline-columns
   - caption: Recovering the orientation
     chapters:
-      - file: book/orientation
-      - file: book/solutions
-      - file: book/how-many-solutions
+      - file: book/07-orientation
+      - file: book/08-solutions
+      - file: book/09-how-many-solutions
   - caption: Beyond the paper
     chapters:
-      - file: book/svd-method
-      - file: book/noisy-essential
+      - file: book/10-svd-method
+      - file: book/11-noisy-essential
   - caption: Back matter
     chapters:
-      - file: book/errata
-      - file: book/proof-ledger
-      - file: book/api
-      - file: book/test-suite
-      - file: book/references
+      - file: book/12-errata
+      - file: book/13-proof-ledger
+      - file: book/14-api
+      - file: book/15-test-suite
+      - file: book/16-references

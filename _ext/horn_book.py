@@ -3,14 +3,14 @@
 - Every page gets each of its scripts once.  sphinx-togglebutton and sphinx-thebe register their
   inline scripts twice (once with the file name None, once with ''), and the second copy of
   thebe's ``const`` declarations throws in the browser.
-- The repository root and ``tests/`` are importable, so the test-suite page can document ``tests.*``.
+- The repository root and ``tests/package/`` are importable, so the test-suite page can document ``tests.*``.
 """
 import sys
 from pathlib import Path
 
 # The repository: the folder above this one, or above the course edition's copy of it.
 ROOT = next(p for p in Path(__file__).resolve().parents if (p / "horn" / "__init__.py").is_file())
-for folder in (ROOT, ROOT / "tests"):        # tests/ first: the tests import their own conftest
+for folder in (ROOT, ROOT / "tests" / "package"):   # the package tests import their own conftest
     if str(folder) not in sys.path:
         sys.path.insert(0, str(folder))
 

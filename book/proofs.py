@@ -4,7 +4,7 @@ Every statement of the paper is registered once in :mod:`horn.statements`.  A pr
 calling :func:`horn.symbolic.establish`, which decides the statement and, when the environment
 names a file in ``HORN_PROOF_RECORD``, writes its label there.  :func:`established` executes the
 chapters with such a file and reads what each one established; the proof ledger page and
-``tests/test_proofs.py`` are built from that, never from cell tags alone.  The result is cached
+``tests/book/test_proofs.py`` are built from that, never from cell tags alone.  The result is cached
 under ``_build/`` by a hash of every notebook's code and of ``horn/``'s symbolic modules, so it is
 recomputed whenever anything a proof runs changes.
 """
@@ -28,7 +28,7 @@ EQUATIONS = range(1, 30)
 SETUP = {"random_essential", "random_rotation", "synthetic_scene", "rotation_from_quaternion"}
 #: The kernel of :mod:`horn._kernel` that computes an equation when ``horn.decompose`` runs; the
 #: functions of the pairing cells are the readable versions the chapters explain.
-KERNELS = {12: "baseline", 13: "baseline", 19: "decompose", 24: "decompose", 25: "decompose"}
+KERNELS = {12: "baseline", 13: "baseline", 19: "column_crosses", 24: "rotations", 25: "rotations"}
 _EQ_TAG = re.compile(r"(?:eq|claim|lemma)-[\w-]+")
 
 
@@ -114,16 +114,16 @@ def horn_functions(source):
 
 
 def tests_calling(names):
-    """``file::test`` for each test function under ``tests/`` that calls one of ``horn.<name>``."""
+    """``folder/file::test`` for each test function under ``tests/`` that calls one of ``horn.<name>``."""
     found = []
-    for path in sorted(TESTS.glob("test_*.py")):
+    for path in sorted(TESTS.glob("*/test_*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
         for node in tree.body:
             if isinstance(node, ast.FunctionDef) and node.name.startswith("test_"):
                 called = {n.attr for n in ast.walk(node)
                           if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) and n.value.id == "horn"}
                 if called & set(names):
-                    found.append(f"{path.name}::{node.name}")
+                    found.append(f"{path.parent.name}/{path.name}::{node.name}")
     return found
 
 
@@ -182,4 +182,4 @@ def markdown(rows, tests_shown=2):
 def _test_link(test):
     """``file.py::name`` as a link to the test on the test-suite page."""
     module, name = test.split("::")
-    return f"{{py:func}}`{name} <tests.{module[:-3]}.{name}>`"
+    return f"{{py:func}}`{name} <tests.{module[:-3].replace('/', '.')}.{name}>`"

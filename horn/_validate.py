@@ -183,6 +183,11 @@ def unscaled(a, e, name, lead_axes, invalid="raise"):
     return out, over
 
 
+def largest_entries(E):
+    """The largest absolute entry of each member of a (..., 3, 3) array; NaN or inf where a member has one."""
+    return np.maximum(E.max(axis=(-2, -1)), -E.min(axis=(-2, -1)))   # max and min propagate NaN
+
+
 def scaled_rows(E):
     """A validated (..., 3, 3) array as nine rows, each member scaled by a power of two, with its scale.
 

@@ -134,7 +134,7 @@ def _decompose_one(E, tol, check):
     flat = E.ravel().tolist()
     s = max(map(abs, flat))
     if not (s > 0 and (math.isfinite(sum(flat)) or all(map(math.isfinite, flat)))):
-        v.settle(v.matrix_problems(np.float64(s if all(map(math.isfinite, flat)) else np.nan), ()), (), "raise")
+        v.settle(v.matrix_problems(v.largest_entries(E), ()), (), "raise")
     e = math.frexp(s)[1]
     if -1000 < e < 1000:                         # 2**-e and 2**e are floats: multiplying by them is exact
         down, up = math.ldexp(1.0, -e), math.ldexp(1.0, e)

@@ -87,6 +87,15 @@ def registry():
     add("claim-eigen", hs.det(lam * I3 - hs.reduced(EEt)), lam * (lam - bb) ** 2)
     add("claim-eigen/vectors", EEt * sp.Matrix.hstack(b, b.cross(w)), sp.Matrix.hstack(sp.zeros(3, 1), bb * b.cross(w)))
     add("claim-cubic", 2 * EEt * E - EEt.trace() * E, Z3)
+    # The scalar constraint and the rank-one test of eq 12 (the check decompose makes).
+    sig1, sig2 = sp.symbols("sigma1 sigma2", real=True)
+    pq4 = sp.symbols("p0:4", real=True)
+    U4 = hs.rotation_from_quaternion(pq4)
+    M_sv = U4 * sp.diag(sig1**2, sig2**2, 0) * U4.T          # E E^T of any E with singular values sigma1, sigma2, 0
+    add("claim-scalar", EEt.trace() ** 2 - 2 * (EEt * EEt).trace(), sp.Integer(0))
+    add("claim-scalar/singular", M_sv.trace() ** 2 - 2 * (M_sv * M_sv).trace(), -(sig1**2 - sig2**2) ** 2,
+        ("p != 0: U = M(p)/(p . p)", sum(x**2 for x in pq4)))
+    add("claim-rank-one", hs.det(lam * I3 - (bb * I3 - bbT)), lam * (lam - bb) ** 2)
     # The baseline (eqs 7-13).
     add("eq-7", EEt, -B**2)
     add("eq-8", B**2 * v, b * b.dot(v) - bb * v)

@@ -123,22 +123,28 @@ def test_theorem_boxes_show_the_papers_number_and_none_of_their_own():
     assert boxes >= 30
 
 
-CHAPTER_MODULES = {"notation": "notation", "coplanarity": "coplanarity", "essential-matrix": "constraints",
-                   "baseline": "baseline", "baseline-columns": "columns", "orientation": "orientation",
-                   "solutions": "solutions", "how-many-solutions": "positive", "svd-method": "svd",
-                   "noisy-essential": "noisy"}
+#: Each chapter with a module of the same name: book/05-baseline.ipynb and horn/baseline.py.
+CHAPTER_MODULES = {p.stem: re.sub(r"^\d\d-", "", p.stem).replace("-", "_") for p in sorted(BOOK.glob("*.ipynb"))
+                   if (ROOT / "horn" / (re.sub(r"^\d\d-", "", p.stem).replace("-", "_") + ".py")).exists()}
 
 
 def test_the_api_page_documents_every_public_name():
     import horn
-    api = "".join(text for stem, text in markdown_cells() if stem == "api")
+    api = "".join(text for stem, text in markdown_cells() if stem == "14-api")
     documented = set(re.findall(r"\.\. auto(?:function|class|data):: (\w+)", api))
     assert set(horn.__all__) <= documented, f"not on the API page: {sorted(set(horn.__all__) - documented)}"
     assert ".. automodule:: horn._kernel" in api and ".. automodule:: horn.symbolic" in api
 
 
+def test_every_test_file_is_on_the_test_suite_page():
+    page = "".join(text for stem, text in markdown_cells() if stem == "15-test-suite")
+    for path in sorted((ROOT / "tests").glob("*/test_*.py")):
+        assert f".. automodule:: tests.{path.parent.name}.{path.stem}" in page, f"{path} is not on the test-suite page"
+
+
 def test_every_chapter_ends_with_the_functions_it_explains():
     import horn
+    assert len(CHAPTER_MODULES) == 10
     for stem, module in CHAPTER_MODULES.items():
         boxes = [t for s, t in markdown_cells() if s == stem and "Functions in this chapter" in t]
         assert len(boxes) == 1, f"{stem} has {len(boxes)} 'Functions in this chapter' boxes"
@@ -165,3 +171,12 @@ def test_figures_have_alt_text_and_twice_the_pixel_density():
                 shown = out.get("metadata", {}).get("image/png", {}).get("width", width)
                 assert width >= 1.5 * shown, f"{path.name}: a {width}-px figure shown at {shown} CSS px"
     assert figures >= 10
+
+
+def test_the_readme_examples_run():
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert len(blocks) >= 2
+    namespace = {}
+    for block in blocks:
+        exec(block, namespace)
+    assert not namespace["got"].valid[7] and namespace["got"].valid.sum() == 999

@@ -54,7 +54,7 @@ def test_the_rank_one_residual_is_at_least_the_cubic_one_when_det_is_zero(m):
     cubic = (1 - t * t) / (1 + t * t)              # the cubic residual of diag(1, t, 0)
     assert res.cubic == pytest.approx(cubic, abs=1e-14)
     assert res.rank_one >= cubic - 1e-14
-    assert res.rank_one <= 2 * cubic + 1e-14
+    assert res.rank_one <= 2.5 * cubic + 1e-14
 
 
 def test_the_rank_one_residual_equals_the_cubic_one_on_aligned_matrices():

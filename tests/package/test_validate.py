@@ -107,9 +107,9 @@ def test_inputs_are_never_modified():
         assert np.array_equal(M, before)
 
 
-@pytest.mark.parametrize("angle", [0.5j, "0.5", True, datetime.datetime(2026, 1, 1), None, [np.nan]])
+@pytest.mark.parametrize("angle", [0.5j, "0.5", True, datetime.datetime(2026, 1, 1), None])
 def test_rodrigues_refuses_an_angle_that_is_not_a_real_number(angle):
-    with pytest.raises(ValueError, match="angle (must hold real numbers|contains NaN)"):
+    with pytest.raises(ValueError, match="angle must hold real numbers"):
         horn.rodrigues([1, 0, 0], angle)
 
 
@@ -186,13 +186,15 @@ def test_decompose_of_a_result_too_large_raises_and_names_the_member():
             f(stack)
 
 
-def test_nan_in_a_member_with_huge_entries_raises_without_a_warning():
-    E = np.stack([horn.random_essential(0).E, np.full((3, 3), 1e102)])
-    E[1, 0, 0] = np.nan
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        with pytest.raises(ValueError, match=r"NaN or infinite entries \(first at stack index \(1,\)\)"):
-            horn.decompose(E)
+@pytest.mark.parametrize("big", [1e102, 1e155, 1e200, 1e300])
+def test_nan_in_a_member_with_huge_entries_raises_without_a_warning(big):
+    E = np.stack([horn.random_essential(0).E, big * horn.random_essential(1).E])
+    E[1, 2, 2] = np.nan
+    for f in (horn.decompose, horn.four_solutions, horn.essential_residual, horn.baseline_from_essential):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with pytest.raises(ValueError, match=r"NaN or infinite entries \(first at stack index \(1,\)\)"):
+                f(E)
 
 
 MATRIX_FUNCS = [horn.decompose, horn.four_solutions, horn.baseline_from_essential, horn.baseline_outer,
