@@ -60,7 +60,7 @@ sphinx:
     # numpydoc type words of the docstrings, which name no documented class (there is no
     # intersphinx: the book builds without the internet).
     nitpick_ignore_regex:
-      - ["py:class", "array_like|ndarray|numpy\\.ndarray|numpy\\.random\\.Generator|shape|optional|n|\\d+|\\.\\.\\.|int|float|bool|tuple|\\{?\"(rows|columns)\"\\}?"]
+      - ["py:class", "array_like|ndarray|numpy\\.ndarray|numpy\\.random\\.Generator|shape|optional|n|\\d+|\\.\\.\\.|int|float|bool|tuple|\\{?\"(raise|nan)\"\\}?"]
     myst_footnote_transition: false
     nb_render_markdown_format: myst      # the proof ledger is a table computed in a cell
     numfig: true

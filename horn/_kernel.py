@@ -13,7 +13,7 @@ largest absolute entry of each member lies in [1/2, 1) (:func:`horn._validate.sc
 then nothing here overflows, and a finite non-zero member never divides by zero.
 
 This is the only implementation of the cross product, the column cross products, the
-determinant and the sign rule; :mod:`horn._elementwise` applies them to ``(..., 3)`` arrays.
+determinant and the sign rule; ``horn._elementwise`` applies them to ``(..., 3)`` arrays.
 """
 import math
 

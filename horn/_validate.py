@@ -1,4 +1,4 @@
-"""The one validation layer: every public function of :mod:`horn` checks its arguments here.
+"""The one validation layer: every public function of ``horn`` checks its arguments here.
 
 A check either passes or raises ``ValueError`` saying what is wrong and, for a stack, which
 member (``first at stack index (i, j)``).  The checks that concern single members of a stack

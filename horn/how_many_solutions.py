@@ -176,9 +176,10 @@ def positive_solution(E, l, r, strict=True, tol=v.DEFAULT_TOL, check=True, inval
 
     Returns
     -------
-    (b, R) or MaskedSolutions
-        ``b`` of shape (..., 3) and ``R`` of shape (..., 3, 3); with ``invalid="nan"`` also
-        ``valid``.
+    b : ndarray, shape (..., 3)
+    R : ndarray, shape (..., 3, 3)
+        The pair ``(b, R)``; with ``invalid="nan"`` a :class:`horn.MaskedSolutions` ``(b, R, valid)``
+        instead.
 
     Raises
     ------

@@ -39,7 +39,7 @@ class MaskedSolutions(NamedTuple):
     R: np.ndarray
     """Rotations, as in :class:`Solutions`."""
     valid: np.ndarray
-    """Shape (...): True for the members that the raising call would have accepted."""
+    """True for the members that the raising call would have accepted; one entry per member."""
 
 
 def decompose(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):

@@ -123,7 +123,7 @@ def test_theorem_boxes_show_the_papers_number_and_none_of_their_own():
     assert boxes >= 30
 
 
-#: Each chapter with a module of the same name: book/05-baseline.ipynb and horn/baseline.py.
+#: Each chapter with a module of the same name, as book/05-baseline.ipynb has horn/baseline.py.
 CHAPTER_MODULES = {p.stem: re.sub(r"^\d\d-", "", p.stem).replace("-", "_") for p in sorted(BOOK.glob("*.ipynb"))
                    if (ROOT / "horn" / (re.sub(r"^\d\d-", "", p.stem).replace("-", "_") + ".py")).exists()}
 

@@ -42,7 +42,7 @@ def test_residual_of_a_stack_is_per_member():
     assert ok.tolist() == [True, False]
 
 
-#: Rank-2 matrices U diag(1, t, 0) V^T: det E = 0, singular values unequal unless t = 1.
+#: Rank-2 matrices U diag(1, t, 0) V^T, whose det is 0 and whose singular values differ unless t = 1.
 rank_two = st.tuples(st.floats(0.0, 1.0), rotations, rotations)
 
 

@@ -8,7 +8,7 @@ import horn
 HORN = Path(horn.__file__).parent
 BOOK = HORN.parent / "book"
 TESTS = HORN.parent / "tests" / "package"
-#: Helper modules every chapter module may use: the layer of checks and the written-out formulas.
+#: Helper modules every chapter module may use, the layer of checks and the written-out formulas.
 SHARED = {"_validate", "_kernel", "_elementwise"}
 
 
