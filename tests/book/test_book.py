@@ -55,14 +55,18 @@ def test_notebooks_show_no_absolute_paths():
                 assert not pattern.search(text), f"{path.name}: {pattern.search(text).group(0)}"
 
 
-def test_every_cited_key_is_in_the_bibliography():
+def test_the_bibliography_is_what_the_book_cites():
+    """Every citation is in references.bib, and every entry there is cited somewhere in the text."""
     bib = (ROOT / "references.bib").read_text()
     keys = set(re.findall(r"@\w+\{([^,]+),", bib))
+    used = set()
     for path in BOOK.glob("*.ipynb"):
         for cell in json.loads(path.read_text())["cells"]:
             for cited in re.findall(r"\{(?:foot)?cite(?::\w+)?\}`([^`]+)`", "".join(cell["source"])):
                 for key in cited.split(","):
                     assert key.strip() in keys, f"{path.name} cites unknown {key}"
+                    used.add(key.strip())
+    assert keys == used, f"never cited: {sorted(keys - used)}"
 
 
 def test_online_book_settings():
@@ -180,3 +184,61 @@ def test_the_readme_examples_run():
     for block in blocks:
         exec(block, namespace)
     assert not namespace["got"].valid[7] and namespace["got"].valid.sum() == 999
+
+
+def _exercises():
+    """``(notebook, label, statement, solution prose, solution and check code)`` of every exercise."""
+    for path in sorted(BOOK.glob("*.ipynb")):
+        cells = json.loads(path.read_text())["cells"]
+        for i, cell in enumerate(cells):
+            text = "".join(cell["source"])
+            found = re.search(r"```\{exercise\}\n:label: ([\w-]+)\n(.*?)```", text, re.S)
+            if cell["cell_type"] != "markdown" or not found:
+                continue
+            label, statement = found.group(1), found.group(2)
+            prose, code = "", ""
+            for later in cells[i + 1:]:
+                src = "".join(later["source"])
+                if later["cell_type"] == "markdown" and src.lstrip().startswith("```{solution-end}"):
+                    break
+                if later["cell_type"] == "markdown" and src.lstrip().startswith(f"```{{solution-start}} {label}"):
+                    prose = src.split("```", 2)[2]
+                elif later["cell_type"] == "code":
+                    code += src + "\n"
+            yield path.stem, label, statement, prose, code
+
+
+ASSIGNMENT = re.compile(r"^[A-Za-z_]\w*(\s*,\s*[A-Za-z_]\w*)*\s*=[^=]|^(horn|hs|np|sp)\.")
+
+
+def test_every_solution_begins_in_prose():
+    count = 0
+    for stem, label, _, prose, _ in _exercises():
+        count += 1
+        first = next((line for line in prose.splitlines() if line.strip()), "")
+        assert first, f"{stem} {label}: the solution has no prose"
+        assert not ASSIGNMENT.search(first.strip()), f"{stem} {label}: the solution begins with code as prose: {first!r}"
+        assert "general_pose" not in prose, f"{stem} {label}: names the stale general_pose()"
+    assert count >= 30
+
+
+def _latex_number(text):
+    """A number as the exercises write it in math: 1, -2.5, 10^{-9}."""
+    text = text.strip()
+    power = re.fullmatch(r"(-?)10\^\{?(-?\d+)\}?", text)
+    if power:
+        return float(f"{power.group(1)}1e{power.group(2)}")
+    return float(text)
+
+
+def test_every_vector_an_exercise_states_is_the_one_its_solution_uses():
+    """A vector written in a statement, as in b = (1, 10^{-9}, 0), appears in the solution's code."""
+    checked = 0
+    for stem, label, statement, _, code in _exercises():
+        for vector in re.findall(r"=\s*\(([-\d., ^{}]+)\)", statement):
+            values = [_latex_number(v) for v in vector.split(",")]
+            literals = [[float(eval(x)) for x in re.split(r",\s*", t)]
+                        for t in re.findall(r"[\[(]((?:-?[\d.e-]+\s*,\s*)+-?[\d.e-]+)[\])]", code)]
+            assert values in literals, f"{stem} {label}: the statement gives {values}, the solution uses {literals}"
+            checked += 1
+    assert checked >= 2
