@@ -1,8 +1,10 @@
 # make book       strict HTML build of the book into _build/html
 # make test       unit and property tests, docstring examples, and nbval of every notebook
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
-# make student    the course edition, every solution hidden, into _build/student/_build/html
-# make assignments  one assignment notebook per chapter into _build/assignments (reference copies in solutions/)
+# make student    the course edition, every solution removed, into _build/student/_build/html, then its
+#                 pages in the browser (needs chromium)
+# make assignments  the nbgrader course in _build/course: source/ (with solutions) and release/ (for students)
+# make lab        JupyterLab from the venv, to open the notebooks
 # make portable   the portability passes: BLAS/LAPACK results perturbed, numpy's SIMD dispatch
 #                 switched off, every notebook executed twice; no stored output may change
 # make browser    open every page of the built book in headless Chromium (after make book)
@@ -14,11 +16,11 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test portable book student assignments browser notebooks bench clean
+.PHONY: install test portable book student assignments lab browser notebooks bench clean
 
-$(STAMP): requirements.txt pyproject.toml
+$(STAMP): requirements.txt requirements-course.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements-course.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
@@ -41,9 +43,13 @@ student: $(STAMP)
 	rm -rf _build/student
 	$(PY) tools/course.py student _build/student/src
 	$(VENV)/bin/jupyter-book build _build/student/src --path-output _build/student --builder html -W -n --keep-going
+	BROWSER_EDITIONS=course $(PY) -m pytest browser
 
 assignments: $(STAMP)
-	$(PY) tools/course.py assignments _build/assignments
+	$(PY) tools/course.py assignments _build/course
+
+lab: $(STAMP)
+	$(VENV)/bin/jupyter-lab book
 
 browser: $(STAMP)
 	$(PY) -m pytest browser

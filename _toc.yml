@@ -30,3 +30,4 @@ parts:
       - file: book/14-api
       - file: book/15-test-suite
       - file: book/16-references
+      - file: book/17-for-instructors

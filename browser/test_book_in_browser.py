@@ -20,6 +20,7 @@ every page at both widths go to ``_build/screenshots/<edition>/``.
 """
 import functools
 import http.server
+import os
 import re
 import shutil
 import threading
@@ -31,6 +32,8 @@ from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
 EDITIONS = {"book": ROOT / "_build" / "html", "course": ROOT / "_build" / "student" / "_build" / "html"}
+# make student reads only the course edition (BROWSER_EDITIONS=course); make browser reads both.
+EDITIONS = {k: v for k, v in EDITIONS.items() if k in os.environ.get("BROWSER_EDITIONS", "book,course").split(",")}
 SHOTS = ROOT / "_build" / "screenshots"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 # Chromium itself resolves no host but localhost, so nothing from outside can load; the test also
@@ -132,6 +135,37 @@ def test_both_editions_have_their_pages():
     for edition, html in EDITIONS.items():
         pages = pages_of(html)
         assert "book/00-intro.html" in pages and "book/13-proof-ledger.html" in pages and len(pages) >= 15, edition
+
+
+#: What in a page leads to the full notebooks, solutions included: download, launch and repository buttons.
+TO_THE_SOLUTIONS = ("dropdown-download-buttons", "colab.research.google.com", "mybinder.org", "github.com/horn-book")
+
+
+@pytest.mark.skipif("course" not in EDITIONS, reason="the course edition is not being read")
+def test_the_course_edition_has_no_way_to_the_solutions():
+    html = EDITIONS["course"]
+    for page in pages_of(html):
+        text = (html / page).read_text(encoding="utf-8")
+        found = [marker for marker in TO_THE_SOLUTIONS if marker in text]
+        assert not found, f"course {page} links to the full notebooks: {found}"
+        assert "solution-start" not in text and "BEGIN SOLUTION" not in text, page
+    if "book" in EDITIONS:      # the full book keeps its buttons, so the markers do find them
+        text = (EDITIONS["book"] / "book" / "05-baseline.html").read_text(encoding="utf-8")
+        assert all(marker in text for marker in TO_THE_SOLUTIONS[:3])
+
+
+@pytest.mark.skipif("book" not in EDITIONS, reason="the full book is not being read")
+def test_assignments_number_the_exercises_as_the_book_shows_them():
+    import sys
+    sys.path.insert(0, str(ROOT / "tools"))
+    import course
+    shown = {}
+    for page in pages_of(EDITIONS["book"]):
+        text = (EDITIONS["book"] / page).read_text(encoding="utf-8")
+        for label, number in re.findall(r'<div class="exercise admonition" id="([\w-]+)">\s*'
+                                        r'<p class="admonition-title"><span class="caption-number">Exercise (\d+)', text):
+            shown[label] = int(number)
+    assert len(shown) >= 30 and shown == course.exercise_numbers()
 
 
 @pytest.mark.parametrize("width", WIDTHS)

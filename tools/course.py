@@ -3,7 +3,8 @@
 
 Usage:
   python tools/course.py student OUT        the book with every solution removed, ready to build
-  python tools/course.py assignments OUT    one assignment notebook per chapter (and a reference copy)
+  python tools/course.py assignments OUT    an nbgrader course directory: source/ with the solutions,
+                                            and release/ made from it by nbgrader generate_assignment
 
 Each exercise of a chapter is followed by a gated solution::
 
@@ -12,9 +13,13 @@ Each exercise of a chapter is followed by a gated solution::
     code cell tagged "check"          asserts on what the solution computed
     ```{solution-end}
 
-The markers are nbgrader's, so the assignments can also be released with nbgrader; this script
-does the two things the course needs without nbgrader's server, database and exchange set-up.
+Each assignment is an nbgrader source notebook: the answer cells are nbgrader solution cells, the
+checks are autograded test cells worth a point each (the check itself as hidden tests, with visible
+tests that say which names are missing), and an exercise that asks for an explanation or a
+derivation gets a manually graded answer cell. ``tests/book/test_assignments.py`` releases and
+autogrades them with nbgrader itself.
 """
+import ast
 import re
 import shutil
 import sys
@@ -31,13 +36,26 @@ SETUP = "import numpy as np\nimport sympy as sp\nimport horn\nfrom horn import s
 
 
 def student_config(config):
-    """_config.yml for the course edition: the title says so, and solutions are hidden."""
+    """_config.yml for the course edition: the title says so, solutions are hidden, and no button
+    leads to the full notebooks (launch, download, repository)."""
     config = dict(config)
     config["title"] = f"{config['title']} (course edition)"
     sphinx = dict(config.get("sphinx", {}))
-    sphinx["config"] = dict(sphinx.get("config", {}), hide_solutions=True)
+    # Jupyter Book 1.x does not pass html.use_download_button to the theme, so the theme's options
+    # are given whole: no launch, download, repository or issues button.
+    theme = {"search_bar_text": "Search this book...", "path_to_docs": ".", "home_page_in_toc": True,
+             "use_download_button": False, "use_repository_button": False, "use_edit_page_button": False,
+             "use_issues_button": False, "launch_buttons": {}}
+    sphinx["config"] = dict(sphinx.get("config", {}), hide_solutions=True, html_theme_options=theme)
     config["sphinx"] = sphinx
+    config.pop("launch_buttons", None)
+    config["html"] = dict(config.get("html", {}), use_repository_button=False, use_download_button=False)
     return config
+
+
+#: What the introduction says of the solutions, and what the course edition says instead.
+FOLDED = "the solutions are folded\n  away until you open them."
+LEFT_OUT = "this course edition leaves\n  the solutions out (the full book has them, folded away)."
 
 
 def without_solutions(nb):
@@ -66,7 +84,11 @@ def student(out):
     for name in ("_static", "_ext"):
         shutil.copytree(ROOT / name, out / name, ignore=shutil.ignore_patterns("__pycache__"))
     for path in sorted(BOOK.glob("*.ipynb")):
-        nbformat.write(without_solutions(nbformat.read(path, as_version=4)), out / "book" / path.name)
+        nb = without_solutions(nbformat.read(path, as_version=4))
+        if path.stem == "00-intro":
+            cell = next(c for c in nb.cells if FOLDED in c.source)
+            cell.source = cell.source.replace(FOLDED, LEFT_OUT)
+        nbformat.write(nb, out / "book" / path.name)
 
 
 def _plain(text):
@@ -74,8 +96,11 @@ def _plain(text):
     return re.sub(r"\{[\w:-]+\}`([^`]*)`", r"\1", text)
 
 
-def exercises(nb):
-    """``(label, statement, solution source, check source)`` for each exercise, in order."""
+def exercises(nb, with_prose=False):
+    """``(label, statement, solution source, check source)`` for each exercise, in order.
+
+    ``with_prose``: also the worked solution in words, as a fifth item.
+    """
     found, statements = [], {}
     pending = None
     for cell in nb.cells:
@@ -84,48 +109,147 @@ def exercises(nb):
                 statements[label] = body.strip()
             m = re.match(r"\s*```\{solution-start\} (\S+)", cell.source)
             if m:
-                pending = [m.group(1), statements[m.group(1)], None, None]
+                prose = re.sub(r"\A\s*```\{solution-start\}[^\n]*\n(:[^\n]*\n)*```\n", "", cell.source)
+                pending = [m.group(1), statements[m.group(1)], None, None, prose]
         elif pending is not None:
             tags = cell.metadata.get("tags", [])
             if "solution" in tags:
                 pending[2] = cell.source
             elif "check" in tags:
                 pending[3] = cell.source
-                found.append(tuple(pending))
+                found.append(tuple(pending) if with_prose else tuple(pending[:4]))
                 pending = None
     return found
 
 
-def assignment(nb, title, reference=False):
+#: The names every assignment's set-up cell defines, which a check may read without an answer defining them.
+PROVIDED = {"np", "sp", "horn", "hs", "plt", "cv2", "math"}
+#: Statements that ask for words or a derivation by hand get a manually graded answer cell too.
+WRITTEN = re.compile(r"\b(explain|why|show that|by hand|derive|name the|say why)\b|\?", re.I)
+
+
+def _nbgrader(grade_id, grade=False, solution=False, locked=True, points=None):
+    meta = {"grade": grade, "grade_id": grade_id, "locked": locked, "schema_version": 3, "solution": solution}
+    if points is not None:
+        meta["points"] = points
+    return {"nbgrader": meta}
+
+
+def names_read(check, provided=()):
+    """The names a check cell reads that it does not define itself: what the answer must define."""
+    tree = ast.parse(check)
+    assigned = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
+    assigned |= {a.arg for n in ast.walk(tree) if isinstance(n, (ast.Lambda, ast.FunctionDef)) for a in n.args.args}
+    assigned |= {alias.asname or alias.name for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
+                 for alias in n.names}
+    loaded = [n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)]
+    builtin = set(dir(__builtins__)) if isinstance(__builtins__, dict) is False else set(__builtins__)
+    return list(dict.fromkeys(n for n in loaded if n not in assigned and n not in PROVIDED
+                              and n not in provided and n not in builtin))
+
+
+def _defined(source):
+    """Names a cell assigns at its top level."""
+    tree = ast.parse(source.replace("%config", "# %config"))
+    return {t.id for n in tree.body if isinstance(n, (ast.Assign, ast.AnnAssign)) for t in
+            (n.targets if isinstance(n, ast.Assign) else [n.target]) for t in ast.walk(t) if isinstance(t, ast.Name)} | \
+           {n.name for n in tree.body if isinstance(n, ast.FunctionDef)}
+
+
+def exercise_numbers():
+    """``{label: n}``: the number the book shows for each exercise (sphinx-exercise counts them
+    through the whole book, in the order of the table of contents)."""
+    numbers = {}
+    for path in sorted(BOOK.glob("*.ipynb")):
+        for cell in nbformat.read(path, as_version=4).cells:
+            if cell.cell_type == "markdown":
+                for label in re.findall(r"```\{exercise\}\n:label: (\S+)", cell.source):
+                    numbers[label] = len(numbers) + 1
+    return numbers
+
+
+def assignment(nb, stem, title, numbers=None):
+    """The chapter's exercises as one nbgrader source notebook: solutions, autograded and written parts."""
+    context = next((c.source for c in nb.cells if c.cell_type == "code"
+                    and "install" not in c.metadata.get("tags", [])), "")
+    context = "\n".join(line for line in context.splitlines() if not line.lstrip().startswith("%"))
+    setup = context if "import horn" in context else f"{SETUP}\n{context}".rstrip()
+    provided = _defined(setup)
     cells = [nbformat.v4.new_markdown_cell(
-        f"# Assignment: {title}\n\nWork in the cells marked `YOUR CODE HERE`, replacing "
-        "`raise NotImplementedError()` with your answer, then run the check cell below it: it passes "
-        "silently when the answer is right and raises an error when it is not."),
-             nbformat.v4.new_code_cell(SETUP)]
-    for k, (label, statement, solution, check) in enumerate(exercises(nb), start=1):
-        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise {k}\n\n{_plain(statement)}"))
-        answer = solution if reference else SOLUTION.sub(STUB, solution)
-        cells.append(nbformat.v4.new_code_cell(answer, metadata={"tags": ["solution"]}))
-        cells.append(nbformat.v4.new_code_cell(check, metadata={"tags": ["check"], "editable": False}))
+        f"# Assignment {stem[:2]}: {title}\n\n"
+        "The exercises of the chapter of the same name, numbered as in the book. For each one:\n\n"
+        "* write your code in the answer cell, which names the variables the tests read, replacing "
+        "`raise NotImplementedError()`;\n"
+        "* run the test cell below it: it says what is missing or wrong, and more tests run when the "
+        "assignment is graded;\n"
+        "* where the exercise asks you to explain or derive, write your answer in the text cell "
+        "marked `YOUR ANSWER HERE`; it is graded by hand.\n\n"
+        "Symbolic answers must be exact: write $\\tfrac12$ as `sp.Rational(1, 2)`, not `0.5`.",
+        metadata=_nbgrader(f"{stem}-intro")),
+             nbformat.v4.new_code_cell(setup, metadata=_nbgrader(f"{stem}-setup"))]
+    for label, statement, solution, check, prose in exercises(nb, with_prose=True):
+        needed = names_read(check, provided)
+        number = f" {numbers[label]}" if numbers else ""
+        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise{number} (`{label}`)\n\n{_plain(statement)}",
+                                                   metadata=_nbgrader(f"{label}-statement")))
+        header = f"# Your answer defines: {', '.join(needed)}\n" if needed else ""
+        cells.append(nbformat.v4.new_code_cell(header + solution,
+                                               metadata=_nbgrader(f"{label}-answer", solution=True, locked=False)))
+        if WRITTEN.search(statement):
+            cells.append(nbformat.v4.new_markdown_cell(
+                "### BEGIN SOLUTION\n" + _plain(prose).strip() + "\n### END SOLUTION",
+                metadata=_nbgrader(f"{label}-written", grade=True, solution=True, locked=False, points=1)))
+        visible = "".join(f"assert {name!r} in globals(), \"define {name} in the answer cell above\"\n"
+                          for name in needed)
+        cells.append(nbformat.v4.new_code_cell(
+            f"{visible}### BEGIN HIDDEN TESTS\n{check.rstrip()}\n### END HIDDEN TESTS",
+            metadata=_nbgrader(f"{label}-check", grade=True, points=1)))
     out = nbformat.v4.new_notebook(cells=cells)
     out.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     return out
 
 
+NBGRADER_CONFIG = """c = get_config()
+c.CourseDirectory.course_id = "horn"
+c.CourseDirectory.root = {root!r}
+"""
+
+
 def assignments(out):
-    out = Path(out)
+    """An nbgrader course directory: ``nbgrader_config.py`` and ``source/<chapter>/<chapter>.ipynb``."""
+    out = Path(out).resolve()
     shutil.rmtree(out, ignore_errors=True)
-    (out / "solutions").mkdir(parents=True)
-    written = []
+    (out / "source").mkdir(parents=True)
+    (out / "nbgrader_config.py").write_text(NBGRADER_CONFIG.format(root=str(out)), encoding="utf-8")
+    written, numbers = [], exercise_numbers()
     for path in sorted(BOOK.glob("*.ipynb")):
         nb = nbformat.read(path, as_version=4)
         if not exercises(nb):
             continue
         title = next(c.source.splitlines()[0].lstrip("# ") for c in nb.cells if c.cell_type == "markdown")
-        nbformat.write(assignment(nb, title), out / path.name)
-        nbformat.write(assignment(nb, title, reference=True), out / "solutions" / path.name)
-        written.append(path.name)
+        folder = out / "source" / path.stem
+        folder.mkdir()
+        nbformat.write(assignment(nb, path.stem, title, numbers), folder / path.name)
+        written.append(path.stem)
     return written
+
+
+def nbgrader(course, *args):
+    """Run the nbgrader command line in a course directory (with the venv's tools on PATH)."""
+    import os
+    import subprocess
+    bin_dir = Path(sys.executable).parent
+    env = dict(os.environ, PATH=str(bin_dir) + os.pathsep + os.environ.get("PATH", ""))
+    done = subprocess.run([str(bin_dir / "nbgrader"), *args], cwd=course, env=env, capture_output=True, text=True)
+    if done.returncode:
+        raise RuntimeError(f"nbgrader {' '.join(args)} failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
+    return done
+
+
+def release(course):
+    """``nbgrader generate_assignment`` for every assignment: the student versions in ``release/``."""
+    for folder in sorted((Path(course) / "source").iterdir()):
+        nbgrader(course, "generate_assignment", folder.name, "--create", "--force")
 
 
 if __name__ == "__main__":
@@ -134,5 +258,6 @@ if __name__ == "__main__":
         student(where)
     elif what == "assignments":
         print("\n".join(assignments(where)))
+        release(where)
     else:
         sys.exit(f"unknown target {what!r}: use student or assignments")

@@ -1,4 +1,5 @@
-# Run CI's own script, .ci/run, on a clean checkout, then publish _build/html to GitHub Pages.
+# Run CI's own script, .ci/run, on a clean checkout, then publish _build/html to GitHub Pages,
+# with the course edition (no solutions) under /course/.
 # The job runs in Debian bookworm with Python 3.11, the system CI uses, so .ci/run installs
 # Debian's chromium with apt-get as it does there.
 name: book
@@ -27,6 +28,8 @@ jobs:
         run: bash .ci/run
         env:
           CI: "true"
+      - name: The course edition, published beside the full book under /course/
+        run: cp -r _build/student/_build/html _build/html/course
       - uses: actions/upload-pages-artifact@v3
         with:
           path: _build/html

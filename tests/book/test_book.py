@@ -242,3 +242,18 @@ def test_every_vector_an_exercise_states_is_the_one_its_solution_uses():
             assert values in literals, f"{stem} {label}: the statement gives {values}, the solution uses {literals}"
             checked += 1
     assert checked >= 2
+
+
+def test_every_notebook_with_code_installs_horn_where_it_is_missing():
+    """The first code cell installs horn from the book's own repository (Colab), hidden from the pages."""
+    url = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
+    with_code = 0
+    for path in sorted(BOOK.glob("*.ipynb")):
+        code = [c for c in json.loads(path.read_text())["cells"] if c["cell_type"] == "code"]
+        if not code:
+            continue
+        with_code += 1
+        first = code[0]
+        assert {"remove-cell", "install"} <= set(first["metadata"].get("tags", [])), path.name
+        assert f"git+{url}" in "".join(first["source"]) and not first["outputs"], path.name
+    assert with_code >= 14

@@ -1,0 +1,224 @@
+"""For every exercise, a plausible wrong answer and a correct answer written differently.
+
+``tests/book/test_assignments.py`` submits each set as a student's notebook and has nbgrader
+autograde it: every wrong answer must lose its test's point, every alternative must earn it.
+A wrong answer is the kind of slip a student makes (a sign, a transpose, the wrong row, a missing
+factor), not nonsense; an alternative reaches the right answer by another route.
+"""
+
+ANSWERS = {
+    # 01 notation
+    "ex-notation-depth": {
+        "wrong": "l = np.array([0.0, 0.0, 4.0])\nr = np.array([-1.0, 0.0, 4.0])\nalpha, beta = 1.0, 1.0",
+        "alternative": "p = np.array([0.0, 0.0, 4.0]); b_ = np.array([1.0, 0.0, 0.0])\n"
+                       "l, r = p / p[2], (p - b_) / (p - b_)[2]\nalpha, beta = horn.depths(l, r, b_, np.eye(3))",
+    },
+    "ex-notation-transpose": {
+        "wrong": "def swapped(b, R):\n    return -b, R.T",
+        "alternative": "def swapped(b, R):\n    Rt = np.transpose(R)\n    return -np.einsum('ij,j->i', Rt, b), Rt",
+    },
+    "ex-notation-colmap": {
+        "wrong": "def paper_pose(R1, t1, R2, t2):\n    R = R1 @ R2.T\n    return t2 - t1, R",
+        "alternative": "def paper_pose(R1, t1, R2, t2):\n    R = R2 @ np.linalg.inv(R1)\n    return -R @ t1 + t2, R",
+    },
+    # 02 worked example
+    "ex-worked-scale": {
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
+                 "scaled = horn.decompose(E)\nscaled_more = horn.decompose(E)",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
+                       "scaled, scaled_more = (horn.decompose(k * E) for k in (1e150, 1e200))",
+    },
+    "ex-worked-row": {
+        "wrong": "def from_row(E, i):\n    M = horn.baseline_outer(E, check=False)\n    return M[i]\n\n"
+                 "b = np.array([1.0, 1e-9, 0.0])\nE = horn.essential(b, np.eye(3))\nlost = 0.0",
+        "alternative": "def from_row(E, i):\n    M = 0.5 * np.trace(E @ E.T) * np.eye(3) - E @ E.T\n"
+                       "    return M[i] / np.sqrt(M[i, i]) if M[i, i] > 0 else np.full(3, np.nan)\n\n"
+                       "b = np.array([1.0, 1e-9, 0.0])\nE = horn.essential(b, np.eye(3))\n"
+                       "row2 = from_row(E, 1)\nlost = 1.0 if not np.isfinite(row2).all() else "
+                       "min(np.linalg.norm(row2 - s * b) for s in (1, -1)) / np.linalg.norm(b)",
+    },
+    "ex-worked-four": {
+        "wrong": "s = horn.synthetic_scene(np.random.default_rng(3), 12)\nfour = horn.decompose(s.E)\n"
+                 "residuals = [np.abs(horn.coplanarity_residual(s.l, s.r, bk, Rk)).max() for bk, Rk in zip(*four)]",
+        "alternative": "s = horn.synthetic_scene(np.random.default_rng(3), 12)\nfour = horn.four_solutions(s.E)\n"
+                       "residuals = [np.abs(np.einsum('ni,ij,nj->n', s.l, horn.essential(bk, Rk), s.r)).max() "
+                       "for bk, Rk in zip(four.b, four.R)]",
+    },
+    # 03 coplanarity
+    "ex-cop-number": {
+        "wrong": "E = horn.essential([1, 0, 0], np.eye(3))\nvalue = np.array([0.0, 0.1, 1.0]) @ E @ np.array([0.2, 0.1, 1.0]) + 0.1",
+        "alternative": "value = float(np.dot([0.2, 0.1, 1.0], np.cross([1.0, 0, 0], [0.0, 0.1, 1.0])))",
+    },
+    "ex-cop-parallel": {
+        "wrong": "k = sp.Symbol('k', real=True)\nb, q, R = hs.general_pose()\nl = hs.vector('l')\n"
+                 "r = k * R * b\ncondition = (l.T * hs.skew(b) * R * r)[0]",
+        "alternative": "k = sp.Symbol('k', real=True)\nb, q, R, B, E = hs.general_essential()\nl = hs.vector('l')\n"
+                       "r = R.T * (k * b)\ncondition = l.dot(b.cross(R * r))",
+    },
+    "ex-cop-gap": {
+        "wrong": "def gap_length(l, rp, b):\n    return abs(np.dot(l, np.cross(b, rp)))",
+        "alternative": "def gap_length(l, rp, b):\n    A = np.column_stack([l, -rp])\n"
+                       "    ab = np.linalg.solve(A.T @ A, A.T @ b)\n    return np.linalg.norm(A @ ab - b)",
+    },
+    # 04 essential matrix
+    "ex-ess-sv": {
+        "wrong": "E = horn.essential([3, 0, 4], horn.random_rotation(0))\nsingular_values = np.array([5.0, 5.0, 0.0])\n"
+                 "trace = 25.0",
+        "alternative": "E = horn.essential([3, 0, 4], np.eye(3))\n"
+                       "length = np.linalg.norm(horn.baseline_from_essential(E))\n"
+                       "singular_values = np.array([length, length, 0.0])\ntrace = float((E * E).sum())",
+    },
+    "ex-ess-ete": {
+        "wrong": "b, q, R, B, E = hs.general_essential()\nEtE = E.T * E\nsimilar = R * (E * E.T) * R.T\nnull_vector = b",
+        "alternative": "b, q, R, B, E = hs.general_essential()\nEtE = E.T * E\n"
+                       "similar = -R.T * B * B * R\nnull_vector = 2 * (R.T * b)",
+    },
+    "ex-ess-det-only": {
+        "wrong": "def cubic_residual(t):\n    return 1 - t",
+        "alternative": "def cubic_residual(t):\n    return 2 / (1 + t**2) - 1",
+    },
+    # 05 baseline
+    "ex-base-rect": {
+        "wrong": "E = horn.essential([1, 0, 0], np.eye(3))\nbbT = E @ E.T\nusable_rows = [1, 2]",
+        "alternative": "bbT = np.outer([1.0, 0, 0], [1.0, 0, 0])\n"
+                       "usable_rows = [i for i in range(3) if bbT[i, i] != 0]",
+    },
+    "ex-base-rank": {
+        "wrong": "b, q, R, B, E = hs.general_essential()\nM = hs.reduced(E * E.T)",
+        "alternative": "b, q, R, B, E = hs.general_essential()\n"
+                       "M = hs.reduced(-sp.Rational(1, 2) * (B * B).trace() * sp.eye(3) + B * B)   # E E^T = -B^2",
+    },
+    "ex-base-sign": {
+        "wrong": "E = np.zeros((3, 3))\nE_other = np.zeros((3, 3))\nsame = True",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(7))\n"
+                       "sol = horn.decompose(E)\nE_other = horn.essential(sol.b[1], sol.R[1])\n"
+                       "same = bool(np.allclose(horn.baseline_from_essential(E), horn.baseline_from_essential(E_other)))",
+    },
+    # 06 baseline from columns
+    "ex-col-perp": {
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\nleft = E @ b",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
+                       "left = np.array([np.dot(b, np.cross(b, R[:, i])) for i in range(3)])",
+    },
+    "ex-col-identity": {
+        "wrong": "a, u, v = hs.vector('a'), hs.vector('u'), hs.vector('v')\nlhs = a.cross(u).cross(a.cross(v))\n"
+                 "rhs = a.dot(u.cross(v)) * u",
+        "alternative": "a, u, v = hs.vector('a'), hs.vector('u'), hs.vector('v')\nw = a.cross(v)\n"
+                       "lhs = a.cross(u).cross(w)\nrhs = sp.Matrix.hstack(u, v, a).det() * a",
+    },
+    "ex-col-bound": {
+        "wrong": "E = horn.essential([1, 1, 1], np.eye(3))\nlengths = np.linalg.norm(E, axis=0)",
+        "alternative": "E = horn.essential([1, 1, 1], np.eye(3))\n"
+                       "lengths = np.array([np.linalg.norm(np.cross(E[:, (i + 1) % 3], E[:, (i + 2) % 3])) for i in range(3)])",
+    },
+    # 07 orientation
+    "ex-or-cof": {
+        "wrong": "E = horn.essential([0, 0, 1], np.eye(3))\nC = np.diag([0.0, 0.0, 1.0])\n"
+                 "R_from_24 = C + horn.skew([0, 0, 1]) @ E",
+        "alternative": "E = horn.essential([0, 0, 1], np.eye(3))\nC = horn.cofactors(E)\n"
+                       "R_from_24 = horn.rotation_from_essential(E, [0, 0, 1])",
+    },
+    "ex-or-adj": {
+        "wrong": "b, q, R, B, E = hs.general_essential()\nadj = hs.reduced(E.cofactor_matrix())",
+        "alternative": "b, q, R, B, E = hs.general_essential()\nadj = hs.reduced(hs.cofactors(E).T)",
+    },
+    "ex-or-scale": {
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
+                 "R_big = horn.rotation_from_essential(1e200 * E, -1e200 * b)",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
+                       "R_big = horn.decompose(1e200 * E).R[np.argmin([np.abs(Rk - R).max() for Rk in horn.decompose(E).R])]",
+    },
+    # 08 solutions
+    "ex-sol-axis": {
+        "wrong": "F = np.diag([1.0, 1.0, -1.0])",
+        "alternative": "F = horn.rodrigues([0, 0, 1], np.pi).round(12)",
+    },
+    "ex-sol-product": {
+        "wrong": "b, q, R, B, E = hs.general_essential()\nF = (2 * b * b.T - b.dot(b) * sp.eye(3)) / b.dot(b)\n"
+                 "four = [(b, R), (-b, R), (-b, F * R), (b, F * R)]",
+        "alternative": "b, q, R, B, E = hs.general_essential()\nF = 2 * b * b.T / b.dot(b) - sp.eye(3)\n"
+                       "four = [(s * b, Rk) for s, Rk in ((1, R), (-1, F * R), (-1, R), (1, F * R))]",
+    },
+    "ex-sol-twisted": {
+        "wrong": "s = horn.synthetic_scene(0, 200)\nfour = horn.four_solutions(s.E)\n"
+                 "d = horn.depths(s.l[:, None], s.r[:, None], four.b, four.R)\nin_front = (d.alpha > 0).sum(axis=1)",
+        "alternative": "s = horn.synthetic_scene(0, 200)\nfour = horn.four_solutions(s.E)\n"
+                       "in_front = np.array([sum(bool(horn.is_positive(s.l[i:i + 1], s.r[i:i + 1], bk, Rk)) "
+                       "for bk, Rk in zip(four.b, four.R)) for i in range(200)])",
+    },
+    "ex-sol-transpose": {
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(5))\n"
+                 "by_hand = [(R.T @ b, R.T), (-R.T @ b, R)]",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(5))\n"
+                       "b_swapped, R_swapped = horn.swap_cameras(b, R)\n"
+                       "by_hand = [(b_swapped, R_swapped), (-b_swapped, (horn.flip(b) @ R).T)]",
+    },
+    # 09 how many solutions
+    "ex-pos-count": {
+        "wrong": "poses = 8 * 2\nmax_positive = 32",
+        "alternative": "poses = sum(4 for _ in range(8))\nmax_positive = poses // 4",
+    },
+    "ex-pos-forty": {
+        "wrong": "forty, twenty = 10 * 2, 10",
+        "alternative": "forty = 10 * 2 * 2\ntwenty = forty // 2",
+    },
+    "ex-pos-prove": {
+        "wrong": "b, l, p = hs.vector('b'), hs.vector('l'), hs.vector('p')\nn = l.cross(p)\n"
+                 "alpha = lambda b: b.cross(p).dot(n)\nbeta = lambda b: b.cross(l).dot(n)",
+        "alternative": "b, l, p = hs.vector('b'), hs.vector('l'), hs.vector('p')\nn = l.cross(p)\nnn = n.dot(n)\n"
+                       "def alpha(c):\n    return (c.cross(p).T * n)[0] / nn\n"
+                       "def beta(c):\n    return -(l.cross(c).T * n)[0] / nn",
+    },
+    "ex-pos-noise": {
+        "wrong": "s = horn.synthetic_scene(0, 100, depth=(2, 60))\ncounts = horn.count_positive(s.E, s.l, s.r)\n"
+                 "strict_raised = False\nb_best, R_best = horn.positive_solution(s.E, s.l, s.r)",
+        "alternative": "s = horn.synthetic_scene(0, 100, depth=(2, 60))\nrng = np.random.default_rng(1)\n"
+                       "l = s.l.copy()\nl[:, :2] += 1e-2 * rng.standard_normal((100, 2))\n"
+                       "counts = horn.count_positive(s.E, l, s.r)\nstrict_raised = counts.max() < len(l)\n"
+                       "b_best, R_best = horn.four_solutions(s.E).b[np.argmax(counts)], horn.four_solutions(s.E).R[np.argmax(counts)]",
+    },
+    # 10 svd method
+    "ex-svd-sign": {
+        "wrong": "def proper(U):\n    return -U\n\nR_bad = np.eye(3)\ndecomposes_minus_E = True",
+        "alternative": "def proper(U):\n    return U @ np.diag([1.0, 1.0, np.linalg.det(U)])\n\n"
+                       "flip3 = np.diag([1.0, 1.0, -1.0])\nU_bad = horn.random_rotation(3) @ flip3\n"
+                       "V_bad = horn.random_rotation(4) @ flip3\nE_bad = U_bad @ np.diag([2.0, 2.0, 0.0]) @ V_bad.T\n"
+                       "R_bad = U_bad @ np.array([[0.0, 1, 0], [-1, 0, 0], [0, 0, 1]]) @ V_bad.T\n"
+                       "decomposes_minus_E = bool(np.allclose(horn.skew(2 * U_bad[:, 2]) @ R_bad, -E_bad))",
+    },
+    "ex-svd-prove": {
+        "wrong": "a = hs.vector('a')\nU = hs.rotation_from_quaternion(sp.symbols('p0:4', real=True))\nQ = -U\n"
+                 "lhs = hs.skew(Q * a)\nrhs = Q * hs.skew(a) * Q.T",
+        "alternative": "a = hs.vector('a')\nQ = -hs.rotation_from_quaternion(sp.symbols('p0:4', real=True))\n"
+                       "lhs = hs.skew(Q * a)\nrhs = hs.det(Q) * Q * hs.skew(a) * Q.T",
+    },
+    "ex-svd-library": {
+        "wrong": "import cv2\ns = horn.synthetic_scene(2, 30)\nb_sw, R_sw = s.b, s.R\n"
+                 "_, R_cv, t_cv, _ = cv2.recoverPose(s.E, s.r[:, :2].copy(), s.l[:, :2].copy())",
+        "alternative": "import cv2\ns = horn.synthetic_scene(2, 30)\nb_sw, R_sw = -s.R.T @ s.b, s.R.T\n"
+                       "_, R_cv, t_cv, _ = cv2.recoverPose(horn.essential(b_sw, R_sw), s.l[:, :2].copy(), s.r[:, :2].copy())",
+    },
+    # 11 noisy essential
+    "ex-noisy-scale": {
+        "wrong": "s = horn.synthetic_scene(0, 20)\nb_len = float(np.linalg.norm(horn.eight_point(s.l, s.r)))",
+        "alternative": "s = horn.synthetic_scene(0, 20)\nE8 = horn.eight_point(s.l, s.r)\n"
+                       "b_len = float(np.sqrt(0.5 * np.trace(E8 @ E8.T)))",
+    },
+    "ex-noisy-prove": {
+        "wrong": "s1, s2, s3 = sp.symbols('s1 s2 s3', real=True)\ns = (s1 + s2) / 2\n"
+                 "distance2 = (s1 - s)**2 + (s2 - s)**2",
+        "alternative": "s1, s2, s3 = sp.symbols('s1 s2 s3', real=True)\ns = sp.Rational(1, 2) * (s1 + s2)\n"
+                       "distance2 = (sp.diag(s1, s2, s3) - sp.diag(s, s, 0)).norm()**2",
+    },
+    "ex-noisy-positive": {
+        "wrong": "scenes, short, right = 40, 0, 0",
+        "alternative": "rng = np.random.default_rng(1)\nscenes, short, right = 40, 0, 0\n"
+                       "for k in range(scenes):\n    sc = horn.synthetic_scene(k, 100)\n"
+                       "    l = sc.l + 0.03 * np.c_[rng.standard_normal((100, 2)), np.zeros(100)]\n"
+                       "    E = horn.nearest_essential(horn.eight_point(l, sc.r))\n"
+                       "    counts = horn.count_positive(E, l, sc.r)\n    four = horn.four_solutions(E)\n"
+                       "    err = [np.abs(Rk - sc.R).max() + np.abs(bk / np.linalg.norm(bk) - sc.b / np.linalg.norm(sc.b)).max()"
+                       " for bk, Rk in zip(four.b, four.R)]\n"
+                       "    short += counts.max() < 100\n    right += np.argmax(counts) == np.argmin(err)",
+    },
+}
