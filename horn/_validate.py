@@ -109,8 +109,7 @@ def ray_sets(v, name):
     v = real_array(v, name, (3,))
     if v.ndim < 2 or v.shape[-2] == 0:
         raise ValueError(f"{name} must have shape (..., n, 3) with n >= 1 ray pairs, got {v.shape}")
-    require(~(v != 0).any(axis=-1), f"{name} is zero{{at}}: a zero ray has no direction")
-    return v
+    return vectors(v, name, nonzero="a zero ray has no direction")
 
 
 def real_number(x, name, low=-math.inf, high=math.inf, low_open=False):
@@ -173,14 +172,13 @@ def scaled(a, axes):
     return np.ldexp(a, -e), e
 
 
-def unscaled(a, e, name, lead_axes, invalid="raise"):
-    """``a * 2**e``; raises (or masks) where the result is too large for float64."""
+def unscaled(a, e, name, axes):
+    """``a * 2**e``; raises where the result is too large for float64 (``axes``: those of one member)."""
     with np.errstate(over="ignore"):
         out = np.ldexp(a, e)
-    over = ~np.isfinite(out).all(axis=lead_axes) if lead_axes else ~np.isfinite(out)
-    if invalid == "raise":
-        require(over, f"{name} is too large for float64{{at}}: its entries exceed 1.8e308")
-    return out, over
+    require(~np.isfinite(out).all(axis=axes) if axes else ~np.isfinite(out),
+            f"{name} is too large for float64{{at}}: its entries exceed 1.8e308")
+    return out
 
 
 def largest_entries(E):
@@ -201,7 +199,7 @@ def scaled_rows(E):
     x = E.reshape(-1, 9).T.copy()
     if not x.shape[1]:
         return x, np.zeros(0), np.zeros(0, int), lead
-    s = np.maximum(x.max(axis=0), -x.min(axis=0))   # max and min propagate NaN
+    s = largest_entries(E).reshape(-1)
     bad = ~(np.isfinite(s) & (s > 0))
     if bad.any():
         x[:, bad] = np.eye(3).ravel()[:, None]

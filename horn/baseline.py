@@ -60,7 +60,7 @@ def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
     En = x.T.reshape(lead + (3, 3))
     EEt = ew.matmul(En, ew.transpose(En))
     N = 0.5 * ew.trace(EEt)[..., None, None] * np.eye(3) - EEt
-    out, _ = v.unscaled(N, 2 * e.reshape(lead + (1, 1)), "b b^T", (-2, -1))
+    out = v.unscaled(N, 2 * e.reshape(lead + (1, 1)), "b b^T", (-2, -1))
     return out
 
 
@@ -104,5 +104,5 @@ def baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
     """
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     b = np.stack(_kernel.baseline(_kernel.gram(x)), axis=-1).reshape(lead + (3,))
-    out, _ = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
+    out = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
     return out

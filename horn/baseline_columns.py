@@ -43,7 +43,7 @@ def column_crosses(E):
     True
     """
     E, e = v.scaled(v.matrices(E), (-2, -1))
-    out, _ = v.unscaled(ew.column_crosses(E), 2 * e, "the column cross products", (-2, -1))
+    out = v.unscaled(ew.column_crosses(E), 2 * e, "the column cross products", (-2, -1))
     return out
 
 
@@ -85,5 +85,5 @@ def baseline_from_columns(E, tol=v.DEFAULT_TOL, check=True):
     c = np.take_along_axis(C, k[..., None], axis=-2)[..., 0, :]
     half_trace = 0.5 * ew.trace(ew.matmul(En, ew.transpose(En)))
     b = ew.sign_rule(c * np.sqrt(half_trace[..., None] / best))
-    out, _ = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
+    out = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
     return out

@@ -110,7 +110,7 @@ def essential(b, R, tol=v.DEFAULT_TOL):
     b = v.vectors(b, "b")
     R = v.rotations(R, "R", tol)
     bs, e = v.scaled(b, (-1,))
-    E, _ = v.unscaled(ew.matmul(ew.skew(bs), R), e[..., None], "E", (-2, -1))
+    E = v.unscaled(ew.matmul(ew.skew(bs), R), e[..., None], "E", (-2, -1))
     return E
 
 
@@ -155,5 +155,5 @@ def coplanarity_residual(l, r, b, R):
     (l, el), (r, er), (b, eb) = (v.scaled(v.vectors(a, n), (-1,)) for a, n in ((l, "l"), (r, "r"), (b, "b")))
     R, eR = v.scaled(v.matrices(R, "R"), (-2, -1))
     value = ew.dot(l, ew.cross(b, ew.matvec(R, r)))
-    out, _ = v.unscaled(value, (el + er + eb)[..., 0] + eR[..., 0, 0], "the coplanarity residual", ())
+    out = v.unscaled(value, (el + er + eb)[..., 0] + eR[..., 0, 0], "the coplanarity residual", ())
     return out

@@ -55,7 +55,7 @@ def det(E):
     0.0
     """
     E, e = v.scaled(v.matrices(E), (-2, -1))
-    out, _ = v.unscaled(ew.det(E), 3 * e[..., 0, 0], "det E", ())
+    out = v.unscaled(ew.det(E), 3 * e[..., 0, 0], "det E", ())
     return out
 
 

@@ -84,8 +84,8 @@ def depths(l, r, b, R):
     v.require(nn == 0, "a left ray and its rotated right ray are parallel (zero parallax){at}, "
                        "so their depths are not fixed")
     with np.errstate(all="ignore"):
-        alpha, _ = v.unscaled(a / nn, eb - el, "alpha", ())
-        beta, _ = v.unscaled(c / nn, eb - er, "beta", ())
+        alpha = v.unscaled(a / nn, eb - el, "alpha", ())
+        beta = v.unscaled(c / nn, eb - er, "beta", ())
     return Depths(alpha, beta)
 
 

@@ -97,7 +97,7 @@ def nearest_essential(E):
     U, S, Vt = np.linalg.svd(En)
     mean = 0.5 * (S[..., 0] + S[..., 1])
     D = np.stack([mean, mean, np.zeros_like(mean)], axis=-1)
-    out, _ = v.unscaled(np.matmul(U * D[..., None, :], Vt), e, "the nearest essential matrix", (-2, -1))
+    out = v.unscaled(np.matmul(U * D[..., None, :], Vt), e, "the nearest essential matrix", (-2, -1))
     return out
 
 
@@ -137,9 +137,8 @@ def nearest_rotation(M):
 def _nonzero_scaled(M, name, why):
     """``M`` validated and scaled by a power of two, and its exponents; the zero matrix is refused."""
     M = v.matrices(M, name)
-    Mn, e = v.scaled(M, (-2, -1))
-    v.require((Mn == 0).all(axis=(-2, -1)), f"{name} is the zero matrix{{at}}: {why}")
-    return Mn, e
+    v.settle(v.matrix_problems(v.largest_entries(M), M.shape[:-2], name, why), M.shape[:-2], "raise")
+    return v.scaled(M, (-2, -1))
 
 
 def relative_pose(l, r, strict=False):

@@ -51,5 +51,5 @@ def svd_decompose(E, tol=v.DEFAULT_TOL, check=True):
     neg = (flipped != b).any(axis=-1)[..., None]
     Rp = np.where(neg[..., None], Rb, Ra)
     Rm = np.where(neg[..., None], Ra, Rb)
-    b, _ = v.unscaled(flipped, e.reshape(lead + (1,)), "b", (-1,))
+    b = v.unscaled(flipped, e.reshape(lead + (1,)), "b", (-1,))
     return Solutions(b=np.stack([b, -b], axis=-2), R=np.stack([Rp, Rm], axis=-3))

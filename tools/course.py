@@ -20,6 +20,7 @@ derivation gets a manually graded answer cell. ``tests/book/test_assignments.py`
 autogrades them with nbgrader itself.
 """
 import ast
+import builtins
 import re
 import shutil
 import sys
@@ -143,7 +144,7 @@ def names_read(check, provided=()):
     assigned |= {alias.asname or alias.name for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))
                  for alias in n.names}
     loaded = [n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)]
-    builtin = set(dir(__builtins__)) if isinstance(__builtins__, dict) is False else set(__builtins__)
+    builtin = set(dir(builtins))
     return list(dict.fromkeys(n for n in loaded if n not in assigned and n not in PROVIDED
                               and n not in provided and n not in builtin))
 
