@@ -1,12 +1,16 @@
 # make book       strict HTML build of the book into _build/html
-# make test       unit and property tests, docstring examples, and nbval of every notebook
+# make test       every test: nbval of every notebook (each executed once), then the unit and property
+#                 tests, docstring examples and the proof ledger's page, on every core
+# make quick      for authors, in about a minute: the package's tests and docstrings, the statements'
+#                 tests, and nbval of one notebook with its proofs checked: make quick NB=book/06-baseline.ipynb
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
 # make student    the course edition, every solution removed, into _build/student/_build/html, then its
 #                 pages in the browser (needs chromium)
 # make assignments  the nbgrader course in _build/course: source/ (with solutions) and release/ (for students)
 # make lab        JupyterLab from the venv, to open the notebooks
 # make portable   the portability passes: BLAS/LAPACK results perturbed, numpy's SIMD dispatch
-#                 switched off, every notebook executed twice; no stored output may change
+#                 switched off; no stored output may change, and the perturbed run must print what
+#                 make test's run printed, figures included
 # make browser    open every page of the built book in headless Chromium (after make book)
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
@@ -16,7 +20,14 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: install test portable book student assignments lab browser notebooks bench clean
+# Tests run on every core (pytest-xdist); each notebook's cells stay together on one worker.
+PYTEST := PYTHONHASHSEED=0 $(PY) -m pytest -n auto --dist loadgroup
+NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg
+# The proof ledger's page reads what the other notebooks' proofs established in the first run.
+LEDGER := book/18-proof-ledger.ipynb
+NB     ?= book/06-baseline.ipynb
+
+.PHONY: install test quick portable book student assignments lab browser notebooks bench clean
 
 $(STAMP): requirements.txt requirements-course.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -27,13 +38,15 @@ $(STAMP): requirements.txt requirements-course.txt pyproject.toml
 install: $(STAMP)
 
 test: $(STAMP)
-	PYTHONHASHSEED=0 $(PY) -m pytest tests horn --doctest-modules
-	PYTHONHASHSEED=0 $(PY) -m pytest --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg book
+	$(PYTEST) $(NBVAL) book --ignore=$(LEDGER)
+	$(PYTEST) tests horn --doctest-modules $(NBVAL) $(LEDGER)
+
+quick: $(STAMP)
+	$(PYTEST) tests/package tests/book/test_statements.py horn --doctest-modules $(NBVAL) $(NB)
 
 portable: $(STAMP)
 	$(PY) tools/portable.py perturbed
 	$(PY) tools/portable.py reduced-simd
-	$(PY) tools/portable.py twice
 
 book: $(STAMP)
 	rm -rf _build/html

@@ -1,11 +1,19 @@
 """Doctest namespace: docstring examples may use ``np`` and the public ``horn`` names.
 
 The examples of ``horn.symbolic`` see only that module's own names, such as its symbolic ``skew``.
+Every nbval run of a notebook is recorded by ``tools/nbrecord.py`` (what its proofs established,
+what its cells printed), for the proof tests and the portability passes.
 """
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import horn
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "tools"))
+pytest_plugins = ["nbrecord"]
 
 
 @pytest.fixture(autouse=True)

@@ -6,9 +6,11 @@ names a file in ``HORN_PROOF_RECORD``, writes its label there.  :func:`establish
 chapters with such a file and reads what each one established; the proof ledger page and
 ``tests/book/test_proofs.py`` are built from that, never from cell tags alone.  The result is cached
 under ``_build/`` by a hash of every notebook's code and of ``horn/``'s symbolic modules, so it is
-recomputed whenever anything a proof runs changes.
+recomputed whenever anything a proof runs changes.  Under ``make test`` the record comes from the
+one nbval run of the chapters (``tools/nbrecord.py``), not from an execution of its own.
 """
 import ast
+import functools
 import hashlib
 import json
 import os
@@ -55,7 +57,8 @@ def equations(tags):
     return {int(t[3:]) for t in labels_of(tags) if t[3:].isdigit()}
 
 
-def _key(notebooks):
+def key(notebooks):
+    """The hash of every notebook's code and of the symbolic modules: what the record depends on."""
     digest = hashlib.sha256()
     for path in notebooks:
         for cell in json.loads(Path(path).read_text(encoding="utf-8"))["cells"]:
@@ -66,8 +69,9 @@ def _key(notebooks):
     return digest.hexdigest()
 
 
-def execute_proofs(notebooks):
-    """``{notebook stem: [labels]}``: what each notebook's proof cells establish, by running it."""
+def execute_proofs(notebooks, folder=None):
+    """``{notebook stem: [labels]}``: what each notebook's proof cells establish, by running it, in
+    ``folder`` (default: the notebook's own folder, where its imports resolve)."""
     sys.path.insert(0, str(ROOT / "tools"))
     from execute_notebooks import executed
     found = {}
@@ -77,7 +81,8 @@ def execute_proofs(notebooks):
             record.touch()
             os.environ["HORN_PROOF_RECORD"] = str(record)
             try:
-                executed(nbformat.read(path, as_version=4), path, quiet=True, allow_errors=True)
+                executed(nbformat.read(path, as_version=4), Path(folder or Path(path).parent, Path(path).name),
+                         quiet=True, allow_errors=True)
             finally:
                 del os.environ["HORN_PROOF_RECORD"]
             found[Path(path).stem] = [json.loads(line)["label"] for line in record.read_text().splitlines()]
@@ -89,23 +94,34 @@ def proof_notebooks():
     return [p for p in sorted(BOOK.glob("*.ipynb")) if any(True for _ in cells("proof", [p]))]
 
 
-def established():
-    """``{label: [notebook stems]}`` for every statement that executing the chapters established."""
-    notebooks = proof_notebooks()
-    key = _key(notebooks)
-    if CACHE.exists():
-        cached = json.loads(CACHE.read_text())
-        if cached.get("key") == key:
-            return cached["labels"]
+def store(key_, found):
+    """Write the record ``{notebook stem: [labels]}`` for the code hashed as ``key_``; return
+    ``{label: [notebook stems]}``.  Called after the proof chapters ran, here or under nbval."""
     labels = {}
-    for stem, found in execute_proofs(notebooks).items():
-        for label in found:
+    for stem, got in found.items():
+        for label in got:
             labels.setdefault(label, [])
             if stem not in labels[label]:
                 labels[label].append(stem)
     CACHE.parent.mkdir(parents=True, exist_ok=True)
-    CACHE.write_text(json.dumps({"key": key, "labels": labels}, indent=1))
+    part = CACHE.with_name(f"{CACHE.name}.{os.getpid()}")      # whole or not at all, for parallel readers
+    part.write_text(json.dumps({"key": key_, "labels": labels}, indent=1))
+    os.replace(part, CACHE)
     return labels
+
+
+def established():
+    """``{label: [notebook stems]}`` for every statement that executing the chapters established.
+
+    Read from the record when it is for the current code (``make test``'s nbval run writes it,
+    see ``tools/nbrecord.py``); otherwise the proof chapters are executed here."""
+    notebooks = proof_notebooks()
+    key_ = key(notebooks)
+    if CACHE.exists():
+        cached = json.loads(CACHE.read_text())
+        if cached.get("key") == key_:
+            return cached["labels"]
+    return store(key_, execute_proofs(notebooks))
 
 
 def horn_functions(source):
@@ -113,8 +129,9 @@ def horn_functions(source):
     return [f for f in dict.fromkeys(re.findall(r"\bhorn\.(\w+)\(", source)) if f not in SETUP]
 
 
-def tests_calling(names):
-    """``folder/file::test`` for each test function under ``tests/`` that calls one of ``horn.<name>``."""
+@functools.lru_cache(maxsize=None)
+def _test_calls():
+    """``(folder/file::test, {horn names it calls})`` for each test function under ``tests/``."""
     found = []
     for path in sorted(TESTS.glob("*/test_*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -122,9 +139,13 @@ def tests_calling(names):
             if isinstance(node, ast.FunctionDef) and node.name.startswith("test_"):
                 called = {n.attr for n in ast.walk(node)
                           if isinstance(n, ast.Attribute) and isinstance(n.value, ast.Name) and n.value.id == "horn"}
-                if called & set(names):
-                    found.append(f"{path.parent.name}/{path.name}::{node.name}")
-    return found
+                found.append((f"{path.parent.name}/{path.name}::{node.name}", frozenset(called)))
+    return tuple(found)
+
+
+def tests_calling(names):
+    """``folder/file::test`` for each test function under ``tests/`` that calls one of ``horn.<name>``."""
+    return [test for test, called in _test_calls() if called & set(names)]
 
 
 def ledger(done=None):

@@ -235,22 +235,47 @@ def assignments(out):
     return written
 
 
-def nbgrader(course, *args):
-    """Run the nbgrader command line in a course directory (with the venv's tools on PATH)."""
+def api(course):
+    """nbgrader's own Python API (what its command line and formgrader run) on a course directory,
+    in this process: no start-up of a new nbgrader process for each step."""
     import os
-    import subprocess
-    bin_dir = Path(sys.executable).parent
-    env = dict(os.environ, PATH=str(bin_dir) + os.pathsep + os.environ.get("PATH", ""))
-    done = subprocess.run([str(bin_dir / "nbgrader"), *args], cwd=course, env=env, capture_output=True, text=True)
-    if done.returncode:
-        raise RuntimeError(f"nbgrader {' '.join(args)} failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
-    return done
+    from nbgrader.apps import NbGraderAPI
+    from nbgrader.coursedir import CourseDirectory
+    from traitlets.config import Config
+    config = Config()
+    config.CourseDirectory.root = str(Path(course).resolve())
+    config.CourseDirectory.course_id = "horn"
+    tools = str(Path(sys.executable).parent)         # nbgrader runs alembic, from the venv, on its gradebook
+    if tools not in os.environ.get("PATH", "").split(os.pathsep):
+        os.environ["PATH"] = tools + os.pathsep + os.environ.get("PATH", "")
+    return NbGraderAPI(coursedir=CourseDirectory(config=config), config=config)
 
 
-def release(course):
-    """``nbgrader generate_assignment`` for every assignment: the student versions in ``release/``."""
-    for folder in sorted((Path(course) / "source").iterdir()):
-        nbgrader(course, "generate_assignment", folder.name, "--create", "--force")
+def _done(call, what):
+    """Run an nbgrader API call; raise with its log if it failed.  nbgrader 0.9 makes SQLAlchemy
+    warn (``SAWarning``, "not in session") when it records a new submission, on every first
+    autograde: that warning, nbgrader's own, is not turned into an error here."""
+    import warnings
+    from sqlalchemy.exc import SAWarning
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SAWarning)
+        result = call()
+    if not result.get("success"):
+        raise RuntimeError(f"nbgrader {what} failed:\n{result.get('error', '')}\n{result.get('log', '')[-3000:]}")
+    return result
+
+
+def release(course, names=None):
+    """``nbgrader generate_assignment`` for every assignment (or those named): the student versions in ``release/``."""
+    grader = api(course)
+    for name in names or sorted(p.name for p in (Path(course) / "source").iterdir()):
+        _done(lambda: grader.generate_assignment(name, force=True, create=True), f"generate_assignment {name}")
+
+
+def autograde(course, name, student="*"):
+    """``nbgrader autograde`` of one assignment for every submitted student (or one), students created as needed."""
+    grader = api(course)
+    _done(lambda: grader.autograde(name, student, force=True, create=True), f"autograde {name}")
 
 
 if __name__ == "__main__":

@@ -1,21 +1,27 @@
 #!/usr/bin/env python3
 """The portability passes (``make portable``): no stored output may depend on the machine.
 
-Usage: python tools/portable.py perturbed | reduced-simd | twice
+Usage: python tools/portable.py perturbed | reduced-simd
+
+Each pass executes every notebook once, by nbval on every core, and ``tools/nbrecord.py`` keeps
+what each cell printed (``_build/nbval/<pass>/``), as it does for ``make test``'s own nbval run
+(``_build/nbval/plain/``).
 
 ``perturbed``
     nbval of every notebook, each kernel started with ``tools/perturb_blas.py`` as an IPython
     start-up file (in a temporary IPYTHONDIR), which moves every BLAS/LAPACK result by a few
     ulps.  Fails if any stored output changes, or if the wrapping was not in force in every
-    notebook's kernel.
+    notebook's kernel.  Then the determinism check: every output of this run, figures included,
+    must be what ``make test``'s plain run printed (cells tagged ``nbval-ignore-output``, the
+    timings, excepted).  The two runs are two executions in two kernels, so an unseeded random
+    draw shows as a difference; a figure that moves with the last digits of BLAS does too.  Where
+    the plain run's record is missing or is of another version of a notebook, the plain run is
+    made first.
 ``reduced-simd``
     nbval of every notebook with ``NPY_DISABLE_CPU_FEATURES`` switching off every SIMD dispatch
     target of numpy's own loops that this CPU has (AVX2/FMA3 and AVX-512 on x86-64), so that
     ``exp``, ``log``, ``arccos``, ``power`` and the reductions take their baseline paths.  The list
     is read from numpy at run time; with nothing to switch off the pass says so and is skipped.
-``twice``
-    Executes every notebook twice in a row and fails if any output, figures included, differs
-    between the two runs (cells tagged ``nbval-ignore-output``, the timings, excepted).
 
 None of them sets or changes ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE``: some machines set
 them on purpose.
@@ -32,6 +38,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 BOOK = ROOT / "book"
+sys.path.insert(0, str(ROOT / "tools"))
+import nbrecord  # noqa: E402
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
 
 
@@ -39,12 +47,13 @@ def has_code(path):
     """Whether a notebook has a code cell, and so a kernel under nbval."""
     cells = json.loads(path.read_text(encoding="utf-8"))["cells"]
     return any(c["cell_type"] == "code" and "".join(c["source"]).strip() for c in cells)
-NBVAL = [sys.executable, "-m", "pytest", "-q", "--nbval", "--nbval-current-env",
+NBVAL = [sys.executable, "-m", "pytest", "-q", "-n", "auto", "--dist", "loadgroup", "--nbval", "--nbval-current-env",
          "--nbval-sanitize-with", str(BOOK / "sanitize.cfg"), str(BOOK)]
 
 
-def nbval(env):
-    env = dict(os.environ, PYTHONHASHSEED="0", **env)
+def nbval(env, run):
+    """nbval of every notebook, recorded as run ``run``."""
+    env = dict(os.environ, PYTHONHASHSEED="0", HORN_NBVAL_RUN=run, **env)
     return subprocess.run(NBVAL, cwd=ROOT, env=env).returncode
 
 
@@ -55,7 +64,7 @@ def perturbed():
         shutil.copy(ROOT / "tools" / "perturb_blas.py", startup / "00-perturb-blas.py")
         log = Path(tmp, "log")
         log.mkdir()
-        code = nbval({"IPYTHONDIR": str(startup.parent.parent), "HORN_PERTURB_LOG": str(log)})
+        code = nbval({"IPYTHONDIR": str(startup.parent.parent), "HORN_PERTURB_LOG": str(log)}, "perturbed")
         counts = [json.loads(p.read_text()) for p in log.glob("*.json")]
     kernels, calls = len(counts), sum(sum(c.values()) for c in counts)
     print(f"perturbation pass: the wrapping was in force in {kernels} kernels, {calls} results moved")
@@ -63,7 +72,7 @@ def perturbed():
     if kernels < expected or calls == 0:
         print(f"the wrapping did not reach every notebook ({kernels} kernels for {expected} notebooks with code)")
         return 1
-    return code
+    return code or determinism("plain", "perturbed")
 
 
 def dispatch_targets():
@@ -85,7 +94,7 @@ def reduced_simd():
         print(f"could not switch off {targets}: {check.stdout}{check.stderr}")
         return 1
     print(f"reduced-SIMD pass: NPY_DISABLE_CPU_FEATURES={env['NPY_DISABLE_CPU_FEATURES']!r}")
-    return nbval(env)
+    return nbval(env, "reduced-simd")
 
 
 def sanitizers():
@@ -94,38 +103,43 @@ def sanitizers():
     return [(re.compile(config[s]["regex"]), config[s]["replace"]) for s in config.sections()]
 
 
-def outputs(nb, subs):
-    """Every output of every code cell, as comparable text, with the sanitizers applied."""
-    found = []
-    for k, cell in enumerate(nb.cells):
-        if cell.cell_type != "code" or "nbval-ignore-output" in cell.metadata.get("tags", []):
-            continue
-        for out in cell.get("outputs", []):
-            out = {key: value for key, value in out.items() if key not in ("execution_count", "metadata")}
-            text = json.dumps(out, sort_keys=True)
-            for pattern, replace in subs:
-                text = pattern.sub(replace, text)
-            found.append((k, text))
+def comparable(record, subs):
+    """``{cell number: [output text]}`` of a run's record, as :func:`determinism` compares it: the
+    checked cells' outputs (:func:`nbrecord.outputs_of`), figures included, sanitizers applied."""
+    found = {}
+    for number, texts in nbrecord.outputs_of(record).items():
+        for pattern, replace in subs:
+            texts = [pattern.sub(replace, text) for text in texts]
+        found[number] = texts
     return found
 
 
-def twice():
-    sys.path.insert(0, str(ROOT / "tools"))
-    from execute_notebooks import executed
-    import nbformat
+def determinism(first, second):
+    """Every notebook's outputs in run ``second`` against run ``first``; 1 if any differs.  A
+    missing or stale record of ``first`` is made first."""
+    notebooks = [path for path in NOTEBOOKS if has_code(path)]
+    if any(nbrecord.read(path, first) is None for path in notebooks):
+        print(f"the {first} run is missing or stale: running it", flush=True)
+        nbval({}, first)
     subs, differ = sanitizers(), []
-    for path in NOTEBOOKS:
-        runs = [outputs(executed(nbformat.read(path, as_version=4), path), subs) for _ in range(2)]
-        cells = sorted({k for (k, a), (_, b) in zip(*runs) if a != b}
-                       | ({len(runs[0])} if len(runs[0]) != len(runs[1]) else set()))
+    for path in notebooks:
+        runs = [nbrecord.read(path, run) for run in (first, second)]
+        if None in runs:
+            print(f"{path.name}: no complete record of both runs")
+            differ.append(path.name)
+            continue
+        a, b = (comparable(run, subs) for run in runs)
+        cells = sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
         print(f"{path.name}: {'identical' if not cells else f'differs in cells {cells}'}", flush=True)
         if cells:
             differ.append(path.name)
+    print(f"determinism: {len(notebooks) - len(differ)} of {len(notebooks)} notebooks print the same "
+          f"in the {first} and {second} runs")
     return 1 if differ else 0
 
 
 if __name__ == "__main__":
-    passes = {"perturbed": perturbed, "reduced-simd": reduced_simd, "twice": twice}
+    passes = {"perturbed": perturbed, "reduced-simd": reduced_simd}
     if len(sys.argv) != 2 or sys.argv[1] not in passes:
         sys.exit(__doc__)
     sys.exit(passes[sys.argv[1]]())

@@ -1,9 +1,9 @@
 """The course: nbgrader itself releases and autogrades every assignment, and the course edition of
 the book keeps no solution.
 
-A temporary nbgrader course directory is made from the chapters; ``nbgrader generate_assignment``
-writes the student versions, and ``nbgrader autograde`` grades four submissions of each, with
-nbgrader's own sqlite gradebook: the reference solutions, which must get every autograded point;
+For each chapter, a temporary nbgrader course directory is made; nbgrader's own API (what its
+command line runs) generates the student version, and autogrades four submissions, one notebook a
+student with every exercise in it, into nbgrader's own sqlite gradebook: the reference solutions, which must get every autograded point;
 the untouched stubs, which must get none, each test failing with a message; a plausible wrong
 answer to every exercise, which must lose that exercise's point; and a correct answer written
 differently from the reference, which must earn it (``tests/book/answers.py``).
@@ -25,34 +25,48 @@ from answers import ANSWERS  # noqa: E402
 CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exercises(nbformat.read(p, 4)))
 
 
-@pytest.fixture(scope="module")
-def graded(tmp_path_factory):
-    """The course directory after release and autograding, and its gradebook."""
-    from nbgrader.api import Gradebook
+STUDENTS = ("reference", "stub", "wrong", "alternative")
+#: One chapter's assignment at a time, each on one worker (``--dist loadgroup``), graded once.
+BY_CHAPTER = [pytest.param(name, marks=pytest.mark.xdist_group(f"assignment-{name}")) for name in CHAPTERS]
+
+
+def submit(root, name):
+    """The four students' submissions of assignment ``name``: one notebook each, every exercise in it."""
+    for student, version in (("reference", root / "source"), ("stub", root / "release")):
+        folder = root / "submitted" / student / name
+        folder.mkdir(parents=True)
+        shutil.copy(version / name / f"{name}.ipynb", folder / f"{name}.ipynb")
+    for student in ("wrong", "alternative"):
+        nb = nbformat.read(root / "release" / name / f"{name}.ipynb", 4)
+        for cell in nb.cells:
+            grade_id = cell.metadata["nbgrader"]["grade_id"]
+            if grade_id.endswith("-answer"):
+                header = cell.source.splitlines()[0] if cell.source.startswith("# Your answer") else ""
+                cell.source = header + "\n" + ANSWERS[grade_id[:-len("-answer")]][student]
+        folder = root / "submitted" / student / name
+        folder.mkdir(parents=True)
+        nbformat.write(nb, folder / f"{name}.ipynb")
+
+
+@pytest.fixture(scope="session")
+def course_root(tmp_path_factory):
+    """A course directory with every assignment's source (one for each worker of the test run)."""
     root = tmp_path_factory.mktemp("course")
     assert course.assignments(root) == CHAPTERS
-    course.release(root)
-    for name in CHAPTERS:
-        for student, version in (("reference", root / "source"), ("stub", root / "release")):
-            folder = root / "submitted" / student / name
-            folder.mkdir(parents=True)
-            shutil.copy(version / name / f"{name}.ipynb", folder / f"{name}.ipynb")
-        for student in ("wrong", "alternative"):
-            nb = nbformat.read(root / "release" / name / f"{name}.ipynb", 4)
-            for cell in nb.cells:
-                grade_id = cell.metadata["nbgrader"]["grade_id"]
-                if grade_id.endswith("-answer"):
-                    header = cell.source.splitlines()[0] if cell.source.startswith("# Your answer") else ""
-                    cell.source = header + "\n" + ANSWERS[grade_id[:-len("-answer")]][student]
-            folder = root / "submitted" / student / name
-            folder.mkdir(parents=True)
-            nbformat.write(nb, folder / f"{name}.ipynb")
-    for student in ("reference", "stub", "wrong", "alternative"):
-        course.nbgrader(root, "db", "student", "add", student)
-    for name in CHAPTERS:
-        course.nbgrader(root, "autograde", name, "--force")
+    return root
+
+
+@pytest.fixture(scope="module")
+def graded(request, course_root):
+    """The course directory with assignment ``name`` released, submitted by the four students and
+    autograded by nbgrader, and its gradebook."""
+    from nbgrader.api import Gradebook
+    name, root = request.param, course_root
+    course.release(root, [name])
+    submit(root, name)
+    course.autograde(root, name)
     gradebook = Gradebook(f"sqlite:///{root / 'gradebook.db'}")
-    yield root, gradebook
+    yield name, root, gradebook
     gradebook.close()
 
 
@@ -90,19 +104,19 @@ def test_assignments_carry_nbgrader_metadata(tmp_path):
     assert sum(1 for i in ids if i.endswith("-written")) >= 15
 
 
+@pytest.mark.parametrize("graded", BY_CHAPTER, indirect=True)
 def test_released_assignments_give_nothing_away(graded):
-    root, _ = graded
-    for name in CHAPTERS:
-        for cell in _cells(root, "release", name):
-            assert "BEGIN SOLUTION" not in cell.source and "HIDDEN TESTS" not in cell.source, name
-        answers = [c for c in _cells(root, "release", name) if c.metadata["nbgrader"]["grade_id"].endswith("-answer")]
-        assert all("raise NotImplementedError()" in c.source for c in answers)
+    name, root, _ = graded
+    for cell in _cells(root, "release", name):
+        assert "BEGIN SOLUTION" not in cell.source and "HIDDEN TESTS" not in cell.source, name
+    answers = [c for c in _cells(root, "release", name) if c.metadata["nbgrader"]["grade_id"].endswith("-answer")]
+    assert all("raise NotImplementedError()" in c.source for c in answers)
     assert not (root / "release" / "solutions").exists()
 
 
-@pytest.mark.parametrize("name", CHAPTERS)
-def test_reference_gets_every_autograded_point_and_the_stub_none(graded, name):
-    root, gradebook = graded
+@pytest.mark.parametrize("graded", BY_CHAPTER, indirect=True)
+def test_reference_gets_every_autograded_point_and_the_stub_none(graded):
+    name, root, gradebook = graded
     checks = [c.metadata["nbgrader"]["grade_id"] for c in _cells(root, "source", name)
               if c.metadata["nbgrader"]["grade_id"].endswith("-check")]
     for grade_id in checks:
@@ -123,9 +137,9 @@ def test_every_exercise_has_a_wrong_and_an_alternative_answer():
     assert sorted(labels) == sorted(ANSWERS)
 
 
-@pytest.mark.parametrize("name", CHAPTERS)
-def test_a_wrong_answer_loses_the_point_and_a_different_correct_one_earns_it(graded, name):
-    root, gradebook = graded
+@pytest.mark.parametrize("graded", BY_CHAPTER, indirect=True)
+def test_a_wrong_answer_loses_the_point_and_a_different_correct_one_earns_it(graded):
+    name, root, gradebook = graded
     for cell in _cells(root, "source", name):
         grade_id = cell.metadata["nbgrader"]["grade_id"]
         if grade_id.endswith("-check"):

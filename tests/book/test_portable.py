@@ -1,10 +1,10 @@
-"""The portability passes of ``make portable`` (tools/portable.py) and the wrapping they rely on."""
+"""The portability passes of ``make portable`` (tools/portable.py), the wrapping they rely on, and
+the comparison of two recorded runs that checks the outputs are the same from one execution to the next."""
 import json
 import subprocess
 import sys
 from pathlib import Path
 
-import nbformat
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -59,20 +59,23 @@ def test_reduced_simd_switches_off_only_dispatch_targets_of_this_cpu():
     assert all(m.__cpu_features__[f] for f in targets)
 
 
-def test_outputs_compared_twice_skip_timings_and_apply_the_sanitizers():
-    nb = nbformat.v4.new_notebook(cells=[
-        nbformat.v4.new_code_cell("x", outputs=[nbformat.v4.new_output("stream", name="stdout", text="at 0x7f3a2b1c9d80\n")]),
-        nbformat.v4.new_code_cell("t", metadata={"tags": ["nbval-ignore-output"]},
-                                  outputs=[nbformat.v4.new_output("stream", name="stdout", text="1.23 s\n")])])
-    (k, text), = portable.outputs(nb, portable.sanitizers())
-    assert k == 0 and "0xADDRESS" in text and "0x7f3a" not in text
+def test_outputs_compared_between_runs_skip_timings_keep_figures_and_apply_the_sanitizers():
+    record = {"cells": [
+        {"cell": 0, "checked": True, "outputs": [{"output_type": "stream", "name": "stdout", "text": "at 0x7f3a2b1c9d80\n"}]},
+        {"cell": 1, "checked": False, "outputs": [{"output_type": "stream", "name": "stdout", "text": "1.23 s\n"}]},
+        {"cell": 2, "checked": True, "outputs": [{"output_type": "display_data", "metadata": {"w": 1},
+                                                  "data": {"image/png": "iVBORw0KGgo"}}]}]}
+    got = portable.comparable(record, portable.sanitizers())
+    assert sorted(got) == [0, 2]
+    assert "0xADDRESS" in got[0][0] and "0x7f3a" not in got[0][0]
+    assert "iVBORw0KGgo" in got[2][0] and '"w"' not in got[2][0]
 
 
 def test_ci_and_the_workflow_run_the_passes():
     ci = (ROOT / ".ci" / "run").read_text()
     assert "make test" in ci and "make portable" in ci
     make = (ROOT / "Makefile").read_text()
-    for what in ("perturbed", "reduced-simd", "twice"):
+    for what in ("perturbed", "reduced-simd"):
         assert f"tools/portable.py {what}" in make
     workflow = yaml.safe_load((ROOT / ".github" / "workflows" / "book.yml").read_text())
     assert any("bash .ci/run" in s.get("run", "") for s in workflow["jobs"]["build"]["steps"])

@@ -81,12 +81,9 @@ def _tampered(tmp_path, stem, label, replacement):
         nb.cells.remove(hits[0])
     else:
         hits[0].source = replacement
-    copy = proofs.BOOK / f"_tampered-{stem}.ipynb"      # beside the book, where its imports resolve
-    try:
-        nbformat.write(nb, copy)
-        return proofs.execute_proofs([copy])[copy.stem]
-    finally:
-        copy.unlink()
+    copy = tmp_path / f"_tampered-{stem}.ipynb"         # run in book/, where its imports resolve
+    nbformat.write(nb, copy)
+    return proofs.execute_proofs([copy], folder=proofs.BOOK)[copy.stem]
 
 
 @pytest.mark.parametrize("replacement", ["assert True  # hs.is_zero(R_minus - F * R)", "assert hs.is_zero(0)"],
