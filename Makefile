@@ -9,7 +9,7 @@
 # make assignments  the nbgrader course in _build/course: source/ (with solutions) and release/ (for students)
 # make lab        JupyterLab from the venv, to open the notebooks
 # make portable   the portability passes: BLAS/LAPACK results perturbed, numpy's SIMD dispatch
-#                 switched off; no stored output may change, and the perturbed run must print what
+#                 switched off; no stored output may change, and the second run must print what
 #                 make test's run printed, figures included
 # make browser    open every page of the built book in headless Chromium (after make book)
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
@@ -23,8 +23,10 @@ STAMP  := $(VENV)/.installed
 # Tests run on every core (pytest-xdist); each notebook's cells stay together on one worker.
 PYTEST := PYTHONHASHSEED=0 $(PY) -m pytest -n auto --dist loadgroup
 NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg
-# The proof ledger's page reads what the other notebooks' proofs established in the first run.
+# The proof ledger's page and the proof tests read what the chapters' proofs established in the
+# first run, which executes every other notebook once and runs every other test.
 LEDGER := book/18-proof-ledger.ipynb
+PROOFS := tests/book/test_proof_ledger.py
 NB     ?= book/06-baseline.ipynb
 
 .PHONY: install test quick portable book student assignments lab browser notebooks bench clean
@@ -38,8 +40,8 @@ $(STAMP): requirements.txt requirements-course.txt pyproject.toml
 install: $(STAMP)
 
 test: $(STAMP)
-	$(PYTEST) $(NBVAL) book --ignore=$(LEDGER)
-	$(PYTEST) tests horn --doctest-modules $(NBVAL) $(LEDGER)
+	$(PYTEST) $(NBVAL) book tests horn --doctest-modules --ignore=$(LEDGER) --ignore=$(PROOFS)
+	$(PYTEST) $(NBVAL) $(LEDGER) $(PROOFS)
 
 quick: $(STAMP)
 	$(PYTEST) tests/package tests/book/test_statements.py horn --doctest-modules $(NBVAL) $(NB)

@@ -11,17 +11,18 @@ what each cell printed (``_build/nbval/<pass>/``), as it does for ``make test``'
     nbval of every notebook, each kernel started with ``tools/perturb_blas.py`` as an IPython
     start-up file (in a temporary IPYTHONDIR), which moves every BLAS/LAPACK result by a few
     ulps.  Fails if any stored output changes, or if the wrapping was not in force in every
-    notebook's kernel.  Then the determinism check: every output of this run, figures included,
-    must be what ``make test``'s plain run printed (cells tagged ``nbval-ignore-output``, the
-    timings, excepted).  The two runs are two executions in two kernels, so an unseeded random
-    draw shows as a difference; a figure that moves with the last digits of BLAS does too.  Where
-    the plain run's record is missing or is of another version of a notebook, the plain run is
-    made first.
+    notebook's kernel.
 ``reduced-simd``
     nbval of every notebook with ``NPY_DISABLE_CPU_FEATURES`` switching off every SIMD dispatch
     target of numpy's own loops that this CPU has (AVX2/FMA3 and AVX-512 on x86-64), so that
     ``exp``, ``log``, ``arccos``, ``power`` and the reductions take their baseline paths.  The list
-    is read from numpy at run time; with nothing to switch off the pass says so and is skipped.
+    is read from numpy at run time; with nothing to switch off the notebooks run unchanged.
+    Then the determinism check: every output of this run, figures included, must be what
+    ``make test``'s plain run printed (cells tagged ``nbval-ignore-output``, the timings,
+    excepted).  The two runs are two executions in two kernels, so an unseeded random draw shows
+    as a difference.  (The perturbed run cannot serve here: several figures, which nbval does not
+    compare, move with the last digits of BLAS.)  Where the plain run's record is missing or is of
+    another version of a notebook, the plain run is made first.
 
 None of them sets or changes ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE``: some machines set
 them on purpose.
@@ -72,7 +73,7 @@ def perturbed():
     if kernels < expected or calls == 0:
         print(f"the wrapping did not reach every notebook ({kernels} kernels for {expected} notebooks with code)")
         return 1
-    return code or determinism("plain", "perturbed")
+    return code
 
 
 def dispatch_targets():
@@ -84,8 +85,9 @@ def dispatch_targets():
 def reduced_simd():
     targets = dispatch_targets()
     if not targets:
-        print("reduced-SIMD pass skipped: this CPU has no SIMD dispatch targets beyond numpy's baseline")
-        return 0
+        print("reduced-SIMD pass: this CPU has no SIMD dispatch targets beyond numpy's baseline; "
+              "the notebooks run once more unchanged, for the determinism check")
+        return nbval({}, "reduced-simd") or determinism("plain", "reduced-simd")
     env = {"NPY_DISABLE_CPU_FEATURES": " ".join(targets)}
     check = subprocess.run([sys.executable, "-c", "from numpy._core import _multiarray_umath as m; "
                             f"print(any(m.__cpu_features__[f] for f in {targets!r}))"],
@@ -94,7 +96,7 @@ def reduced_simd():
         print(f"could not switch off {targets}: {check.stdout}{check.stderr}")
         return 1
     print(f"reduced-SIMD pass: NPY_DISABLE_CPU_FEATURES={env['NPY_DISABLE_CPU_FEATURES']!r}")
-    return nbval(env, "reduced-simd")
+    return nbval(env, "reduced-simd") or determinism("plain", "reduced-simd")
 
 
 def sanitizers():

@@ -1,9 +1,10 @@
-"""The paper's statements are established by executing the book's proof cells, and nothing else counts.
+"""The proof cells as sources, and what a tampered proof cell establishes when it runs.
 
-Every statement is registered once in ``horn/statements.py``.  These tests execute the chapters
-(``book/proofs.py``, cached by a hash of all code that a proof runs) and read what the cells'
-``hs.establish`` calls recorded: an emptied, deleted, weakened or ``assert True`` proof leaves its
-statement unestablished, and the test names it.
+Every statement is registered once in ``horn/statements.py``.  These tests check that each proof
+cell establishes exactly, with no float and no ``simplify``, only the statements it is tagged with;
+that every equation has a numeric pairing with ``horn`` and a test; and, by executing a chapter
+with its proof replaced, that an ``assert True`` or a weakened proof leaves its statement
+unestablished.  What the book's own execution established is tested in ``test_proof_ledger.py``.
 """
 import re
 import sys
@@ -19,18 +20,6 @@ import proofs  # noqa: E402
 
 FLOAT_LITERAL = re.compile(r"(?<![\w.])\d+\.\d*|(?<![\w.])\d+e-?\d+|(?<![\w.])\.\d+")
 LABELS = list(statements.registry())
-
-
-@pytest.fixture(scope="module")
-def done():
-    return proofs.established()
-
-
-@pytest.mark.parametrize("label", LABELS)
-def test_every_registered_statement_is_established_by_a_proof_cell(label, done):
-    n = statements.equation_of(label)
-    what = f"eq {n} ({label})" if n else label
-    assert label in done, f"{what} is registered but no proof cell established it when the book ran"
 
 
 def test_every_equation_of_the_paper_is_registered():
@@ -60,23 +49,15 @@ def test_proof_cells_establish_their_own_statements_exactly_and_use_no_floats():
         assert "simplify(" not in code, f"{where}: simplify may not decide a proof"
 
 
-def test_the_ledger_page_shows_what_execution_established(done):
-    nb = nbformat.read(proofs.BOOK / "18-proof-ledger.ipynb", as_version=4)
-    shown = "".join("".join(out.get("data", {}).get("text/markdown", ""))
-                    for cell in nb.cells for out in cell.get("outputs", []))
-    assert shown == proofs.markdown(proofs.ledger(done)), "the ledger page is stale: run make notebooks"
-    assert "unestablished" not in shown
-    for n in proofs.EQUATIONS:
-        assert f"\n| {{prf:ref}}`{n} <eq-" in shown, f"eq {n} has no row linking to its theorem box"
-
-
 def _tampered(tmp_path, stem, label, replacement):
-    """The chapter ``stem`` with the proof cell of ``label`` replaced, executed; what it established."""
+    """The chapter ``stem`` up to the proof cell of ``label``, that cell replaced (or deleted),
+    executed; what it established.  The cells after it do not take part."""
     path = proofs.BOOK / f"{stem}.ipynb"
     nb = nbformat.read(path, as_version=4)
     hits = [c for c in nb.cells if c.cell_type == "code" and "proof" in c.metadata.get("tags", [])
             and label in c.metadata["tags"]]
     assert len(hits) == 1
+    nb.cells = nb.cells[:nb.cells.index(hits[0]) + 1]
     if replacement is None:
         nb.cells.remove(hits[0])
     else:

@@ -1,0 +1,43 @@
+"""What executing the book established, statement by statement, and the proof ledger's page.
+
+Every statement is registered once in ``horn/statements.py``.  These tests read the record of what
+the chapters' ``hs.establish`` calls recorded when the book ran (``book/proofs.py``: made by the
+nbval run of ``make test``, see ``tools/nbrecord.py``, or by executing the chapters when there is no
+record for the current code): an emptied, deleted, weakened or ``assert True`` proof leaves its
+statement unestablished, and the test names it.  ``make test`` runs this file after the run that
+makes the record, with the ledger page ``book/18-proof-ledger.ipynb``.
+"""
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+from horn import statements
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "book"))
+import proofs  # noqa: E402
+
+LABELS = list(statements.registry())
+
+
+@pytest.fixture(scope="module")
+def done():
+    return proofs.established()
+
+
+@pytest.mark.parametrize("label", LABELS)
+def test_every_registered_statement_is_established_by_a_proof_cell(label, done):
+    n = statements.equation_of(label)
+    what = f"eq {n} ({label})" if n else label
+    assert label in done, f"{what} is registered but no proof cell established it when the book ran"
+
+
+def test_the_ledger_page_shows_what_execution_established(done):
+    nb = nbformat.read(proofs.BOOK / "18-proof-ledger.ipynb", as_version=4)
+    shown = "".join("".join(out.get("data", {}).get("text/markdown", ""))
+                    for cell in nb.cells for out in cell.get("outputs", []))
+    assert shown == proofs.markdown(proofs.ledger(done)), "the ledger page is stale: run make notebooks"
+    assert "unestablished" not in shown
+    for n in proofs.EQUATIONS:
+        assert f"\n| {{prf:ref}}`{n} <eq-" in shown, f"eq {n} has no row linking to its theorem box"
