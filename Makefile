@@ -58,7 +58,7 @@ student: $(STAMP)
 	rm -rf _build/student
 	$(PY) tools/course.py student _build/student/src
 	$(VENV)/bin/jupyter-book build _build/student/src --path-output _build/student --builder html -W -n --keep-going
-	BROWSER_EDITIONS=course $(PY) -m pytest browser
+	BROWSER_EDITIONS=course $(PY) -m pytest -n auto browser
 
 assignments: $(STAMP)
 	$(PY) tools/course.py assignments _build/course
@@ -67,7 +67,7 @@ lab: $(STAMP)
 	$(VENV)/bin/jupyter-lab book
 
 browser: $(STAMP)
-	$(PY) -m pytest browser
+	$(PY) -m pytest -n auto browser
 
 notebooks: $(STAMP)
 	$(PY) tools/execute_notebooks.py
