@@ -21,6 +21,7 @@ autogrades them with nbgrader itself.
 """
 import ast
 import builtins
+import os
 import re
 import shutil
 import sys
@@ -238,7 +239,6 @@ def assignments(out):
 def api(course):
     """nbgrader's own Python API (what its command line and formgrader run) on a course directory,
     in this process: no start-up of a new nbgrader process for each step."""
-    import os
     from nbgrader.apps import NbGraderAPI
     from nbgrader.coursedir import CourseDirectory
     from traitlets.config import Config

@@ -10,11 +10,12 @@ reduced-SIMD under ``make portable``), by nbval.  For every notebook nbval runs,
 in ``_build/nbval/<run>/<stem>.json``, where ``<run>`` is ``$HORN_NBVAL_RUN`` (``plain`` unless set).
 
 A notebook whose proof cells ran without establishing every statement they are tagged with
-fails the session, naming the statements.  When a session has run every chapter with a proof cell in full, and no code that a proof runs
-changed meanwhile, the labels are written to the proof record that ``book/proofs.py`` reads
-(:func:`proofs.store`), so that the proof tests and the ledger page need no execution of their own.
-``tools/portable.py`` compares the outputs of two runs (:func:`outputs_of`): that is the check
-that the book's outputs are the same from one execution to the next.
+fails the session, naming the statements.  When a session has run every chapter with a proof cell
+in full, and no code that a proof runs changed meanwhile, the labels are written to the proof
+record that ``book/proofs.py`` reads (:func:`proofs.store`), so that the proof tests and the ledger
+page need no execution of their own.  ``tools/portable.py`` compares the outputs of two runs
+(``comparable``): that is the check that the book's outputs are the same from one execution to
+the next.
 """
 import hashlib
 import json
@@ -146,14 +147,3 @@ def pytest_sessionfinish(session):
     if proofs.key(notebooks) != config._horn_proof_key:
         return                                       # something a proof runs changed during the run
     proofs.store(config._horn_proof_key, {path.stem: r["proofs"] for path, r in zip(notebooks, records)})
-
-
-def outputs_of(record):
-    """``{cell number: outputs}`` of a record's checked cells (not ``nbval-ignore-output``), as
-    comparable text: execution counts and output metadata dropped, figures kept."""
-    found = {}
-    for cell in record["cells"]:
-        if cell["checked"]:
-            found[cell["cell"]] = [json.dumps({k: v for k, v in out.items() if k not in ("execution_count", "metadata")},
-                                              sort_keys=True) for out in cell["outputs"]]
-    return found

@@ -84,18 +84,18 @@ def dispatch_targets():
 
 def reduced_simd():
     targets = dispatch_targets()
+    env = {"NPY_DISABLE_CPU_FEATURES": " ".join(targets)} if targets else {}
     if not targets:
         print("reduced-SIMD pass: this CPU has no SIMD dispatch targets beyond numpy's baseline; "
               "the notebooks run once more unchanged, for the determinism check")
-        return nbval({}, "reduced-simd") or determinism("plain", "reduced-simd")
-    env = {"NPY_DISABLE_CPU_FEATURES": " ".join(targets)}
-    check = subprocess.run([sys.executable, "-c", "from numpy._core import _multiarray_umath as m; "
-                            f"print(any(m.__cpu_features__[f] for f in {targets!r}))"],
-                           env=dict(os.environ, **env), capture_output=True, text=True)
-    if check.stdout.strip() != "False":
-        print(f"could not switch off {targets}: {check.stdout}{check.stderr}")
-        return 1
-    print(f"reduced-SIMD pass: NPY_DISABLE_CPU_FEATURES={env['NPY_DISABLE_CPU_FEATURES']!r}")
+    else:
+        check = subprocess.run([sys.executable, "-c", "from numpy._core import _multiarray_umath as m; "
+                                f"print(any(m.__cpu_features__[f] for f in {targets!r}))"],
+                               env=dict(os.environ, **env), capture_output=True, text=True)
+        if check.stdout.strip() != "False":
+            print(f"could not switch off {targets}: {check.stdout}{check.stderr}")
+            return 1
+        print(f"reduced-SIMD pass: NPY_DISABLE_CPU_FEATURES={env['NPY_DISABLE_CPU_FEATURES']!r}")
     return nbval(env, "reduced-simd") or determinism("plain", "reduced-simd")
 
 
@@ -106,13 +106,18 @@ def sanitizers():
 
 
 def comparable(record, subs):
-    """``{cell number: [output text]}`` of a run's record, as :func:`determinism` compares it: the
-    checked cells' outputs (:func:`nbrecord.outputs_of`), figures included, sanitizers applied."""
+    """``{cell number: [output text]}`` of a run's record (``tools/nbrecord.py``), as
+    :func:`determinism` compares it: the outputs of the cells nbval checks (not those tagged
+    ``nbval-ignore-output``), figures included, execution counts and output metadata dropped,
+    sanitizers applied."""
     found = {}
-    for number, texts in nbrecord.outputs_of(record).items():
-        for pattern, replace in subs:
-            texts = [pattern.sub(replace, text) for text in texts]
-        found[number] = texts
+    for cell in record["cells"]:
+        if cell["checked"]:
+            texts = [json.dumps({k: v for k, v in out.items() if k not in ("execution_count", "metadata")},
+                                sort_keys=True) for out in cell["outputs"]]
+            for pattern, replace in subs:
+                texts = [pattern.sub(replace, text) for text in texts]
+            found[cell["cell"]] = texts
     return found
 
 

@@ -1,10 +1,10 @@
 """The course: nbgrader itself releases and autogrades every assignment, and the course edition of
 the book keeps no solution.
 
-For each chapter, a temporary nbgrader course directory is made; nbgrader's own API (what its
-command line runs) generates the student version, and autogrades four submissions, one notebook a
-student with every exercise in it, into nbgrader's own sqlite gradebook: the reference solutions, which must get every autograded point;
-the untouched stubs, which must get none, each test failing with a message; a plausible wrong
+Each test worker makes one nbgrader course directory from the chapters.  For each chapter,
+nbgrader's own API (what its command line runs) generates the student version and autogrades four
+submissions, one notebook a student with every exercise in it, into nbgrader's own sqlite gradebook:
+the reference solutions, which must get every autograded point; the untouched stubs, which must get none, each test failing with a message; a plausible wrong
 answer to every exercise, which must lose that exercise's point; and a correct answer written
 differently from the reference, which must earn it (``tests/book/answers.py``).
 """
@@ -25,7 +25,6 @@ from answers import ANSWERS  # noqa: E402
 CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exercises(nbformat.read(p, 4)))
 
 
-STUDENTS = ("reference", "stub", "wrong", "alternative")
 #: One chapter's assignment at a time, each on one worker (``--dist loadgroup``), graded once.
 BY_CHAPTER = [pytest.param(name, marks=pytest.mark.xdist_group(f"assignment-{name}")) for name in CHAPTERS]
 
