@@ -130,6 +130,13 @@ PROVIDED = {"np", "sp", "horn", "hs", "plt", "cv2", "math"}
 WRITTEN = re.compile(r"\b(explain|why|show that|by hand|derive|name the|say why)\b|\?", re.I)
 
 
+def written_answers(nb):
+    """The manually graded written-answer cells of an assignment notebook (one that
+    :func:`assignment` made): markdown cells that nbgrader grades and in which the student writes."""
+    return [cell for cell in nb.cells if cell.cell_type == "markdown"
+            and cell.metadata.get("nbgrader", {}).get("solution") and cell.metadata["nbgrader"].get("grade")]
+
+
 def _nbgrader(grade_id, grade=False, solution=False, locked=True, points=None):
     meta = {"grade": grade, "grade_id": grade_id, "locked": locked, "schema_version": 3, "solution": solution}
     if points is not None:

@@ -100,6 +100,8 @@ def test_assignments_carry_nbgrader_metadata(tmp_path):
                 assert meta["locked"] and not meta["grade"] and not meta["solution"]
             kinds[kind] = kinds.get(kind, 0) + 1
         assert kinds["answer"] == kinds["check"] >= 3, name
+        sheet = nbformat.read(tmp_path / "source" / name / f"{name}.ipynb", 4)
+        assert len(course.written_answers(sheet)) == kinds["written"], f"{name}: the written answers are miscounted"
     assert sum(1 for i in ids if i.endswith("-written")) >= 15
 
 
