@@ -150,7 +150,7 @@ def tests_calling(names):
 
 def ledger(done=None):
     """One row per equation and per named claim: what execution established, where, and what checks it."""
-    from horn.statements import equation_of, registry
+    from horn.statements import ARGUED, MEASURED, equation_of, registry
     done = established() if done is None else done
     registered = list(registry())
     pairings = list(cells("pairing"))
@@ -168,10 +168,14 @@ def ledger(done=None):
         paired = [f for _, _, src, tags in pairings
                   if (tag & equations(tags)) or box in tags for f in horn_functions(src)]
         paired = list(dict.fromkeys(paired))
-        rows.append({"eq": key if isinstance(key, int) else None, "label": box, "parts": parts,
+        rows.append({"eq": key if isinstance(key, int) else None, "label": box, "parts": parts, "kind": "certified",
                      "proved": proved, "missing": missing, "chapters": where, "functions": paired,
                      "kernel": KERNELS.get(key) if isinstance(key, int) else None,
                      "tests": tests_calling(paired)})
+    for entry in (*ARGUED.values(), *MEASURED.values()):
+        rows.append({"eq": None, "label": entry.label, "parts": [entry.label], "proved": [], "missing": [],
+                     "chapters": [entry.chapter], "functions": [], "kernel": None, "tests": [],
+                     "kind": "argued" if entry.label in ARGUED else "measured", "entry": entry})
     return rows
 
 
@@ -180,12 +184,24 @@ def _box(label):
     return {"eq-22": "eq-21", "eq-27": "eq-26"}.get(label, label)
 
 
+def support(row):
+    """The ledger's support column: certified, argued (with a link to the argument) or measured
+    (with a link to the experiment, its bound and its sample size)."""
+    if row["kind"] == "argued":
+        return f"argued: {{ref}}`the proof <{row['entry'].argument}>`"
+    if row["kind"] == "measured":
+        entry = row["entry"]
+        return f"measured: {{ref}}`the experiment <{entry.label}>`, {entry.bound}, {entry.sample} cases"
+    return "certified"
+
+
 def markdown(rows, tests_shown=2):
-    """The ledger as a MyST table of links: statement, chapter, functions, kernel and tests."""
-    out = ["| statement | established in | `horn` | kernel | tests |", "|---|---|---|---|---|"]
+    """The ledger as a MyST table of links: statement, support, chapter, functions, kernel and tests."""
+    out = ["| statement | support | established in | `horn` | kernel | tests |", "|---|---|---|---|---|---|"]
     for row in rows:
         name = str(row["eq"]) if row["eq"] is not None else row["label"]
-        shown_name = f"{{prf:ref}}`{name} <{_box(row['label'])}>`"
+        role = "ref" if row["kind"] == "measured" else "prf:ref"
+        shown_name = f"{{{role}}}`{name} <{_box(row['label'])}>`"
         if row["missing"]:
             where = "**unestablished: " + ", ".join(f"`{m}`" for m in row["missing"]) + "**"
         else:
@@ -196,7 +212,7 @@ def markdown(rows, tests_shown=2):
         tests = row["tests"][:tests_shown]
         more = f" and {len(row['tests']) - tests_shown} more" if len(row["tests"]) > tests_shown else ""
         shown = "<br>".join(_test_link(t) for t in tests) + more if tests else "—"
-        out.append(f"| {shown_name} | {where} | {funcs} | {kernel} | {shown} |")
+        out.append(f"| {shown_name} | {support(row)} | {where} | {funcs} | {kernel} | {shown} |")
     return "\n".join(out)
 
 

@@ -243,3 +243,168 @@ def equation_of(label):
     """The paper's equation number of a label (``eq-28/trace`` -> 28), or None for a claim."""
     head = label.split("/")[0]
     return int(head[3:]) if head.startswith("eq-") else None
+
+
+# How each statement of the prose is supported.  A statement the book makes is one of three kinds:
+#   certified: registered above and decided exactly by a proof cell's ``establish`` call;
+#   argued:    written out as a proof in words, in a ``{prf:proof}`` box of the chapter, after a
+#              statement box with the label and the MyST target ``(argument)=`` just before the proof;
+#   measured:  asserted by an experiment cell of the chapter, tagged with the label, under a MyST
+#              target ``(label)=``, with the bound it asserts and the number of cases it ran.
+# Key points and the summary cite one of these labels for every fact they state
+# (``tests/book/test_claims.py``).  A measured statement is never called proved.
+
+class Argued(NamedTuple):
+    """A statement proved in words: its box, the chapter, and the target of the written argument."""
+
+    label: str
+    chapter: str
+    argument: str
+    statement: str
+
+
+class Measured(NamedTuple):
+    """A statement an experiment supports: the cell tagged ``label`` in ``chapter`` asserts ``bound``
+    on ``sample`` cases (``sample`` is a literal of the chapter's code)."""
+
+    label: str
+    chapter: str
+    statement: str
+    bound: str
+    sample: int
+
+
+def _argued(*rows):
+    return {row[0]: Argued(*row) for row in rows}
+
+
+def _measured(*rows):
+    return {row[0]: Measured(*row) for row in rows}
+
+
+#: Statements proved in words, by chapter.
+ARGUED = _argued(
+    # argued, 00-intro
+    # argued, 01-notation
+    # argued, 02-pixels-to-rays
+    # argued, 03-worked-example
+    # argued, 04-coplanarity
+    ("claim-coplanar-alpha-zero", "04-coplanarity", "proof-coplanar-alpha-zero",
+     "If the rays meet (eq 1) with alpha = 0, then b = -beta r' and the triple product [l b r'] vanishes for every l."),
+    # argued, 05-essential-matrix
+    ("claim-jacobian-rank", "05-essential-matrix", "proof-jacobian-rank",
+     "The Jacobian of (b, q) -> B M(q)/(q . q) has rank at most six wherever q != 0 (the scale of q is in its kernel), "
+     "rank six at the rational point b = (1, -2, 3), q = (1, 2, -1, 3), hence on a dense open set, and rank three at b = 0."),
+    ("claim-cubic-converse", "05-essential-matrix", "proof-cubic-converse",
+     "A non-zero real 3x3 matrix with 2 E E^T E - Tr(E E^T) E = 0 has singular values s, s, 0 with s > 0, and every such "
+     "matrix is B R with |b| = s; so a non-zero matrix is essential exactly when it satisfies the cubic constraint."),
+    # argued, 06-baseline
+    # argued, 07-baseline-columns
+    # argued, 08-orientation
+    # argued, 09-solutions
+    ("claim-at-most-two", "09-solutions", "proof-at-most-two",
+     "If E = B R with b != 0 and R a rotation, then any decomposition E = B' R' with R' a rotation has "
+     "b' = b and R' = R_+, or b' = -b and R' = R_-: E alone fixes b b^T (claim-two/outer), and E with "
+     "+-b fixes R (claim-two/rotation, eq 25)."),
+    # argued, 10-how-many-solutions
+    # argued, 11-svd-method
+    # argued, 12-noisy-essential
+    ("claim-nearest-singular-vectors", "12-noisy-essential", "proof-nearest-singular-vectors",
+     "Of all essential matrices, U diag(s, s, 0) V^T with s = (s1 + s2)/2 is nearest in the Frobenius norm to "
+     "the fitted matrix E~ = U diag(s1, s2, s3) V^T (s1 >= s2 >= s3 >= 0): by von Neumann's trace inequality (cited) "
+     "the nearest one with singular values s, s, 0 for a given s > 0 has the singular vectors of E~, and "
+     "claim-nearest fits s."),
+    # argued, 13-least-squares
+    ("claim-frozen-weights", "13-least-squares", "proof-frozen-weights",
+     "A stationary point of sum t_k^2 / D_k satisfies sum (t_k / D_k) grad t_k - (t_k^2 / 2 D_k^2) grad D_k = 0, "
+     "while re-weighting with w_k = 1/D_k frozen during each step can rest only where sum (t_k / D_k) grad t_k = 0; "
+     "the conditions differ by sum (t_k^2 / 2 D_k^2) grad D_k."),
+    # argued, 14-degenerate-configurations
+)
+
+#: Statements measured by an experiment, by chapter.
+MEASURED = _measured(
+    # measured, 02-pixels-to-rays
+    ("meas-opencv-fundamental", "02-pixels-to-rays",
+     "On exact pixel pairs of a synthetic calibrated scene, OpenCV's findFundamentalMat(p_r, p_l) with "
+     "FM_8POINT returns G = K_l^-T E K_r^-1, and findEssentialMat given both camera matrices returns E, "
+     "each up to scale and sign.",
+     "after scaling to unit Frobenius norm and choosing the better sign, every entry of G and of E "
+     "differs from OpenCV's by < 1e-8, on 30 pixel pairs", 30),
+    ("meas-pixel-noise", "02-pixels-to-rays",
+     "One pixel of noise at focal length f = 1000 px becomes about 1/f radian of ray noise per direction "
+     "near the optical axis, and less towards the edge of the image.",
+     "per-direction RMS angular error within 4 degrees of the axis within 3% of sigma_px / f, and "
+     "smaller at 28-32 degrees than within 4 degrees, over 20000 rays", 20000),
+    # measured, 03-worked-example
+    ("meas-worked-zero-det", "03-worked-example",
+     "The triple-product determinant horn.det is exactly 0 for a share of random essential matrices; "
+     "there det(E) E^-T is the zero matrix, while the cross-product cofactors of horn.decompose still "
+     "give the rotation.",
+     "horn.det(E) == 0 for more than 1/10 of 1000 random essential matrices; for the first of them "
+     "det(E) E^-T is the zero matrix and horn.decompose recovers R to < 1e-12", 1000),
+    # measured, 06-baseline
+    ("meas-largest-row", "06-baseline",
+     "With b = (1, delta, 0.3) and E perturbed by a relative 1e-12, the row of b b^T with the largest diagonal element "
+     "recovers b to the level of the perturbation, while row 2 loses digits as delta = b2 / b1 shrinks.",
+     "median relative error from row 1 < 1e-10 at each of 21 values of delta; at delta = 1e-10 the median error "
+     "from row 2 > 1000 x that from row 1", 200),
+    # measured, 07-baseline-columns
+    ("meas-largest-pair", "07-baseline-columns",
+     "With E perturbed by a relative 1e-12, the baseline from the largest column cross product stays "
+     "accurate at the level of the perturbation for R^T b = (1, 1/2, delta), while the fixed pair "
+     "e1 x e2, which shrinks with delta, loses accuracy.",
+     "median relative error of b from the largest pair (and from the rows of b b^T) < 1e-10 at each of "
+     "21 values of delta from 1e-10 to 1; at delta = 1e-10 the fixed pair's median error > 1000 x the "
+     "largest pair's; medians over 200 random rotations per delta", 200),
+    # measured, 08-orientation
+    ("meas-inverse-cofactors", "08-orientation",
+     "The cofactor matrix from cross products of columns is accurate; det(E) E^-T through np.linalg.inv "
+     "is about as accurate where the inverse exists, but LU meets exact zeros, where there is no inverse.",
+     "relative error (to b . b) of the cross-product cofactors < 1e-14 for all 500 random E; of "
+     "det(E) E^-T < 1e-13 wherever np.linalg.inv succeeds, on at least 100 of the 500; the triple-product "
+     "det E is exactly 0 for more than a tenth; inv raises for an E with a zero row", 500),
+    # measured, 10-how-many-solutions
+    ("meas-positive-counts", "10-how-many-solutions",
+     "With OpenCV's five-point solver, exact five-pair sets from random scenes had a positive pose (the "
+     "true one) and often more than one; sets of five random ray pairs often had none.",
+     "of 200 exact sets: every one has >= 1 positive pose including the true pose, and >= 1/2 have more "
+     "than one; of 200 random sets: >= 3/10 have no positive pose", 200),
+    # measured, 11-svd-method
+    # measured, 12-noisy-essential
+    ("meas-fitted-not-essential", "12-noisy-essential",
+     "With ray noise sigma = 1e-3, the eight-point estimate is not essential, and the matrix eq 24 makes of it "
+     "is not a rotation.",
+     "horn.is_essential is False for each of 20 scenes of 100 ray pairs, and |R R^T - I| > 1e-5 for the R of "
+     "horn.decompose(check=False) in each (besides one scene shown in detail)", 20),
+    ("meas-routes-gap", "12-noisy-essential",
+     "Projecting onto the essential matrices before Horn's formulas and taking the nearest rotation after them "
+     "give different poses: the angle between their rotations is of the order of the error itself and grows "
+     "linearly with the noise.",
+     "median gap / median rotation error > 0.3 at each of sigma = 1e-4, 1e-3, 1e-2 (about 0.5, 0.5, 0.6 measured), "
+     "and the median gap grows like sigma^p with 0.8 < p < 1.2; 50 scenes of 100 ray pairs per level", 50),
+    # measured, 13-least-squares
+    ("meas-ls-accuracy", "13-least-squares",
+     "Least squares on the rays had the smallest median and 90th-percentile rotation and baseline errors of the "
+     "three methods (eight-point + Horn, OpenCV USAC, least squares) at each of 0.5, 1 and 2 px of pixel noise.",
+     "median and 90th-percentile errors of least squares < those of the other two methods, for rotation and "
+     "baseline, at each of 3 noise levels; 200 scenes of 50 points per level", 200),
+    ("meas-ls-iterations", "13-least-squares",
+     "Started from the closed-form pipeline, the least-squares fit converged in few iterations.",
+     "each of the 600 fits (200 scenes per level, 3 levels) took < 30 iterations, and the median was <= 10", 200),
+    # measured, 14-degenerate-configurations
+)
+
+
+def support(label):
+    """``("certified" | "argued" | "measured", detail)`` for a label a chapter cites; a KeyError
+    names what exists.  Certified labels are the theorem boxes of :func:`registry` (``eq-12``,
+    ``claim-two``) and their parts (``eq-28/trace``)."""
+    boxes = {name.split("/")[0] for name in registry()} | set(registry())
+    if label in boxes:
+        return "certified", label
+    if label in ARGUED:
+        return "argued", ARGUED[label]
+    if label in MEASURED:
+        return "measured", MEASURED[label]
+    raise KeyError(f"{label!r} is neither certified, argued nor measured: register it in horn/statements.py")

@@ -41,3 +41,17 @@ def test_the_ledger_page_shows_what_execution_established(done):
     assert "unestablished" not in shown
     for n in proofs.EQUATIONS:
         assert f"\n| {{prf:ref}}`{n} <eq-" in shown, f"eq {n} has no row linking to its theorem box"
+
+
+def test_the_ledger_shows_how_each_statement_is_supported(done):
+    """Certified rows say so; every argued statement links its written proof, and every measured
+    one its experiment, with the bound and the sample size."""
+    shown = proofs.markdown(proofs.ledger(done))
+    rows = {line.split(" | ")[0]: line for line in shown.split("\n")[2:]}
+    assert all(" | certified | " in line for line in rows.values() if "eq-" in line.split(" | ")[0])
+    for label, entry in statements.ARGUED.items():
+        row = rows[f"| {{prf:ref}}`{label} <{label}>`"]
+        assert f"argued: {{ref}}`the proof <{entry.argument}>`" in row and f"{{doc}}`{entry.chapter}`" in row, label
+    for label, entry in statements.MEASURED.items():
+        row = rows[f"| {{ref}}`{label} <{label}>`"]
+        assert f"{{ref}}`the experiment <{label}>`, {entry.bound}, {entry.sample} cases" in row, label
