@@ -176,7 +176,7 @@ def test_every_cited_label_is_a_target_in_the_book():
 # are not symbols of their own.
 GREEK = ("alpha beta gamma delta epsilon varepsilon zeta eta theta vartheta iota kappa lambda mu nu xi pi "
          "rho sigma tau upsilon phi varphi chi psi omega Gamma Delta Theta Lambda Xi Pi Sigma Phi Psi Omega ell").split()
-#: Letters of the mathematics that are not symbols: the unit i of indices and the like, named here.
+#: Letters of the mathematics that are not symbols, such as an index, each with the reason.
 NOT_SYMBOLS = {
     "d": "the d of a derivative, d/dt",
     "T": "the transpose, as a superscript",
