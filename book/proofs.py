@@ -185,10 +185,11 @@ def _box(label):
 
 
 def support(row):
-    """The ledger's support column: certified, argued (with a link to the argument) or measured
+    """The ledger's support column: certified, argued (with a link to the statement, which its proof in
+    words follows) or measured
     (with a link to the experiment, its bound and its sample size)."""
     if row["kind"] == "argued":
-        return f"argued: {{ref}}`the proof <{row['entry'].argument}>`"
+        return f"argued: {{prf:ref}}`the statement and its proof <{row['label']}>`"
     if row["kind"] == "measured":
         entry = row["entry"]
         return f"measured: {{ref}}`the experiment <{entry.label}>`, {entry.bound}, {entry.sample} cases"

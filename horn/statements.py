@@ -247,19 +247,19 @@ def equation_of(label):
 
 # How each statement of the prose is supported.  A statement the book makes is one of three kinds:
 #   certified: registered above and decided exactly by a proof cell's ``establish`` call;
-#   argued:    written out as a proof in words, in a ``{prf:proof}`` box of the chapter, after a
-#              statement box with the label and the MyST target ``(argument)=`` just before the proof;
+#   argued:    written out as a proof in words, in a ``{prf:proof}`` box of the chapter that directly
+#              follows the statement box with the label;
 #   measured:  asserted by an experiment cell of the chapter, tagged with the label, under a MyST
 #              target ``(label)=``, with the bound it asserts and the number of cases it ran.
 # Key points and the summary cite one of these labels for every fact they state
 # (``tests/book/test_claims.py``).  A measured statement is never called proved.
 
 class Argued(NamedTuple):
-    """A statement proved in words: its box, the chapter, and the target of the written argument."""
+    """A statement proved in words: the label of its statement box in ``chapter``, which a
+    ``{prf:proof}`` box with the written argument follows directly."""
 
     label: str
     chapter: str
-    argument: str
     statement: str
 
 
@@ -289,33 +289,33 @@ ARGUED = _argued(
     # argued, 02-pixels-to-rays
     # argued, 03-worked-example
     # argued, 04-coplanarity
-    ("claim-coplanar-alpha-zero", "04-coplanarity", "proof-coplanar-alpha-zero",
+    ("claim-coplanar-alpha-zero", "04-coplanarity",
      "If the rays meet (eq 1) with alpha = 0, then b = -beta r' and the triple product [l b r'] vanishes for every l."),
     # argued, 05-essential-matrix
-    ("claim-jacobian-rank", "05-essential-matrix", "proof-jacobian-rank",
+    ("claim-jacobian-rank", "05-essential-matrix",
      "The Jacobian of (b, q) -> B M(q)/(q . q) has rank at most six wherever q != 0 (the scale of q is in its kernel), "
      "rank six at the rational point b = (1, -2, 3), q = (1, 2, -1, 3), hence on a dense open set, and rank three at b = 0."),
-    ("claim-cubic-converse", "05-essential-matrix", "proof-cubic-converse",
+    ("claim-cubic-converse", "05-essential-matrix",
      "A non-zero real 3x3 matrix with 2 E E^T E - Tr(E E^T) E = 0 has singular values s, s, 0 with s > 0, and every such "
      "matrix is B R with |b| = s; so a non-zero matrix is essential exactly when it satisfies the cubic constraint."),
     # argued, 06-baseline
     # argued, 07-baseline-columns
     # argued, 08-orientation
     # argued, 09-solutions
-    ("claim-at-most-two", "09-solutions", "proof-at-most-two",
+    ("claim-at-most-two", "09-solutions",
      "If E = B R with b != 0 and R a rotation, then any decomposition E = B' R' with R' a rotation has "
      "b' = b and R' = R_+, or b' = -b and R' = R_-: E alone fixes b b^T (claim-two/outer), and E with "
      "+-b fixes R (claim-two/rotation, eq 25)."),
     # argued, 10-how-many-solutions
     # argued, 11-svd-method
     # argued, 12-noisy-essential
-    ("claim-nearest-singular-vectors", "12-noisy-essential", "proof-nearest-singular-vectors",
+    ("claim-nearest-singular-vectors", "12-noisy-essential",
      "Of all essential matrices, U diag(s, s, 0) V^T with s = (s1 + s2)/2 is nearest in the Frobenius norm to "
      "the fitted matrix E~ = U diag(s1, s2, s3) V^T (s1 >= s2 >= s3 >= 0): by von Neumann's trace inequality (cited) "
      "the nearest one with singular values s, s, 0 for a given s > 0 has the singular vectors of E~, and "
      "claim-nearest fits s."),
     # argued, 13-least-squares
-    ("claim-frozen-weights", "13-least-squares", "proof-frozen-weights",
+    ("claim-frozen-weights", "13-least-squares",
      "A stationary point of sum t_k^2 / D_k satisfies sum (t_k / D_k) grad t_k - (t_k^2 / 2 D_k^2) grad D_k = 0, "
      "while re-weighting with w_k = 1/D_k frozen during each step can rest only where sum (t_k / D_k) grad t_k = 0; "
      "the conditions differ by sum (t_k^2 / 2 D_k^2) grad D_k."),

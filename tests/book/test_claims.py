@@ -141,11 +141,12 @@ def test_every_argued_statement_has_its_box_and_its_written_argument(label):
     entry = statements.ARGUED[label]
     assert label not in statements.registry() and label.split("/")[0] not in {k.split("/")[0] for k in statements.registry()}, \
         f"{label} is certified; it cannot be argued as well"
-    text = "\n".join(markdown(entry.chapter))
-    assert re.search(rf"```\{{prf:\w+\}}[^\n]*\n(?::[\w-]+:[^\n]*\n)*:label: {re.escape(label)}\n", text), \
-        f"{entry.chapter} has no statement box labelled {label}"
-    proof = re.search(rf"^\({re.escape(entry.argument)}\)=\n```\{{prf:proof\}}\n(.*?)\n```", text, re.MULTILINE | re.DOTALL)
-    assert proof, f"{entry.chapter}: the target ({entry.argument})= does not stand just before a prf:proof box"
+    text = "\n".join("".join(c["source"]) if c["cell_type"] == "markdown" else "(a code cell)"
+                     for c in cells(entry.chapter))
+    box = re.search(rf"```\{{prf:\w+\}}[^\n]*\n(?::[\w-]+:[^\n]*\n)*:label: {re.escape(label)}\n.*?\n```\n", text, re.DOTALL)
+    assert box, f"{entry.chapter} has no statement box labelled {label}"
+    proof = re.match(r"\s*```\{prf:proof\}\n(.*?)\n```", text[box.end():], re.DOTALL)
+    assert proof, f"{entry.chapter}: no prf:proof box follows the box {label} directly"
     assert len(proof.group(1).split()) >= 30, f"{label}: the written argument is {len(proof.group(1).split())} words"
 
 

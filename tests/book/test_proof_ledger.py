@@ -51,7 +51,7 @@ def test_the_ledger_shows_how_each_statement_is_supported(done):
     assert all(" | certified | " in line for line in rows.values() if "eq-" in line.split(" | ")[0])
     for label, entry in statements.ARGUED.items():
         row = rows[f"| {{prf:ref}}`{label} <{label}>`"]
-        assert f"argued: {{ref}}`the proof <{entry.argument}>`" in row and f"{{doc}}`{entry.chapter}`" in row, label
+        assert f"argued: {{prf:ref}}`the statement and its proof <{label}>`" in row and f"{{doc}}`{entry.chapter}`" in row, label
     for label, entry in statements.MEASURED.items():
         row = rows[f"| {{ref}}`{label} <{label}>`"]
         assert f"{{ref}}`the experiment <{label}>`, {entry.bound}, {entry.sample} cases" in row, label
