@@ -116,7 +116,13 @@ async () => {
   const searchFields = [...document.querySelectorAll(".search-button-field, form.bd-search")]
     .filter((e) => e.checkVisibility()).length;
 
-  // 9. Everything else the old checks read.
+  // 9. A link to a theorem box names the box: an unnumbered box cited without link text shows
+  //    only its kind ("Theorem"), which tells the reader nothing.
+  const bareRefs = [...main.querySelectorAll("a.reference")]
+    .map((a) => a.textContent.trim())
+    .filter((t) => /^(Theorem|Lemma|Proposition|Definition|Remark|Corollary|Claim|Proof|Example)\s*$/.test(t));
+
+  // 10. Everything else the old checks read.
   const errorBoxes = main.querySelectorAll(".system-message, .problematic").length;
   const typeset = document.querySelectorAll("mjx-container").length;
   const ledger = [...main.querySelectorAll("table tr")].map((tr) => {
@@ -124,6 +130,6 @@ async () => {
     return first ? first.textContent.trim() : null;
   }).filter((x) => x !== null);
   return { tex, tags, boxes, mathErrors, overflow: overflow.slice(0, 20), overflowCount: overflow.length,
-           pageWidth, viewport: vw, figures, errorBoxes, cellLabels, searchFields, typeset, displays, ledger,
+           pageWidth, viewport: vw, figures, errorBoxes, cellLabels, searchFields, typeset, displays, ledger, bareRefs,
            text: main.innerText };
 }

@@ -115,6 +115,7 @@ def problems(seen, source):
     for key, what in [("tex", "raw TeX in the text"), ("tags", "equation labels"), ("boxes", "theorem boxes"),
                       ("mathErrors", "MathJax errors"), ("figures", "figures"), ("console", "console errors"),
                       ("cellLabels", "proof and check cells"),
+                      ("bareRefs", "links to theorem boxes that show only the kind of box"),
                       ("blocked", "requests to other hosts")]:
         if seen[key]:
             found.append(f"{what}: " + "; ".join(map(str, seen[key][:8])))

@@ -127,6 +127,14 @@ def test_theorem_boxes_show_the_papers_number_and_none_of_their_own():
     assert boxes >= 30
 
 
+def test_every_link_to_a_theorem_box_names_it():
+    # Every box is unnumbered, so {prf:ref}`eq-12` without link text renders as the bare word
+    # "Theorem"; the text must say which box it is, as {prf:ref}`eq 12 <eq-12>` does.
+    for stem, text in markdown_cells():
+        bare = re.findall(r"\{prf:ref\}`[^`<]+`", text)
+        assert not bare, f"{stem}: {bare[:3]} shows only the kind of box: give it link text"
+
+
 #: Each chapter with a module of the same name, as book/06-baseline.ipynb has horn/baseline.py.
 CHAPTER_MODULES = {p.stem: re.sub(r"^\d\d-", "", p.stem).replace("-", "_") for p in sorted(BOOK.glob("*.ipynb"))
                    if (ROOT / "horn" / (re.sub(r"^\d\d-", "", p.stem).replace("-", "_") + ".py")).exists()}
