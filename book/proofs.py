@@ -184,25 +184,50 @@ def _box(label):
     return {"eq-22": "eq-21", "eq-27": "eq-26"}.get(label, label)
 
 
+@functools.lru_cache(maxsize=None)
+def titles():
+    """``{label: title}`` of every theorem box of the book (``claim-two``: "Two decompositions")."""
+    found = {}
+    for path in sorted(BOOK.glob("*.ipynb")):
+        for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+            if cell["cell_type"] == "markdown":
+                for title, options in re.findall(r"```\{prf:\w+\} ?([^\n]*)\n((?::[\w-]+:[^\n]*\n)*)", "".join(cell["source"])):
+                    label = re.search(r":label: (\S+)", options)
+                    if label:
+                        found[label.group(1)] = title
+    return found
+
+
+def _cell(text):
+    """Text for one cell of a Markdown table: a | would end the cell."""
+    return text.replace("|", "\\|")
+
+
 def support(row):
     """The ledger's support column: certified, argued (with a link to the statement, which its proof in
-    words follows) or measured
-    (with a link to the experiment, its bound and its sample size)."""
+    words follows) or measured (with a link to the experiment, its bound and its sample size)."""
     if row["kind"] == "argued":
         return f"argued: {{prf:ref}}`the statement and its proof <{row['label']}>`"
     if row["kind"] == "measured":
         entry = row["entry"]
-        return f"measured: {{ref}}`the experiment <{entry.label}>`, {entry.bound}, {entry.sample} cases"
+        return f"measured: {{ref}}`the experiment <{entry.label}>`; bound: {_cell(entry.bound)}; sample size {entry.sample}"
     return "certified"
+
+
+def statement_cell(row):
+    """The statement column: the equation's number or the box's title, as a link; argued and measured
+    rows also say what they state."""
+    if row["kind"] == "measured":
+        return f"{{ref}}`{row['label']} <{row['label']}>`: {_cell(row['entry'].statement)}"
+    name = str(row["eq"]) if row["eq"] is not None else titles().get(_box(row["label"]), row["label"])
+    link = f"{{prf:ref}}`{name} <{_box(row['label'])}>`"
+    return f"{link}: {_cell(row['entry'].statement)}" if row["kind"] == "argued" else link
 
 
 def markdown(rows, tests_shown=2):
     """The ledger as a MyST table of links: statement, support, chapter, functions, kernel and tests."""
     out = ["| statement | support | established in | `horn` | kernel | tests |", "|---|---|---|---|---|---|"]
     for row in rows:
-        name = str(row["eq"]) if row["eq"] is not None else row["label"]
-        role = "ref" if row["kind"] == "measured" else "prf:ref"
-        shown_name = f"{{{role}}}`{name} <{_box(row['label'])}>`"
         if row["missing"]:
             where = "**unestablished: " + ", ".join(f"`{m}`" for m in row["missing"]) + "**"
         else:
@@ -213,7 +238,7 @@ def markdown(rows, tests_shown=2):
         tests = row["tests"][:tests_shown]
         more = f" and {len(row['tests']) - tests_shown} more" if len(row["tests"]) > tests_shown else ""
         shown = "<br>".join(_test_link(t) for t in tests) + more if tests else "—"
-        out.append(f"| {shown_name} | {support(row)} | {where} | {funcs} | {kernel} | {shown} |")
+        out.append(f"| {statement_cell(row)} | {support(row)} | {where} | {funcs} | {kernel} | {shown} |")
     return "\n".join(out)
 
 

@@ -44,14 +44,21 @@ def test_the_ledger_page_shows_what_execution_established(done):
 
 
 def test_the_ledger_shows_how_each_statement_is_supported(done):
-    """Certified rows say so; every argued statement links its written proof, and every measured
-    one its experiment, with the bound and the sample size."""
+    """Certified rows say so; every argued statement links its box, which its written proof follows,
+    and every measured one its experiment, with the bound and the sample size; every statement cell
+    names its statement, never only the label a theorem box's link would hide."""
+    import re
     shown = proofs.markdown(proofs.ledger(done))
-    rows = {line.split(" | ")[0]: line for line in shown.split("\n")[2:]}
-    assert all(" | certified | " in line for line in rows.values() if "eq-" in line.split(" | ")[0])
+    rows = {}
+    for line in shown.split("\n")[2:]:
+        first = re.split(r"(?<!\\)\|", line)[1]
+        rows[re.search(r"<([^>]+)>`", first).group(1)] = line
+        assert len(re.split(r"(?<!\\)\|", line)) == 8, f"a | splits the row: {line[:80]}"
+        assert not re.search(r"\{prf:ref\}`([^`<]+) <\1>`", first), f"link text equal to its label shows as 'Theorem': {first}"
+    assert all(" | certified | " in line for label, line in rows.items() if label.startswith("eq-"))
     for label, entry in statements.ARGUED.items():
-        row = rows[f"| {{prf:ref}}`{label} <{label}>`"]
+        row = rows[label]
         assert f"argued: {{prf:ref}}`the statement and its proof <{label}>`" in row and f"{{doc}}`{entry.chapter}`" in row, label
     for label, entry in statements.MEASURED.items():
-        row = rows[f"| {{ref}}`{label} <{label}>`"]
-        assert f"{{ref}}`the experiment <{label}>`, {entry.bound}, {entry.sample} cases" in row, label
+        row = rows[label]
+        assert f"{{ref}}`the experiment <{label}>`; bound: " in row and f"sample size {entry.sample}" in row, label
