@@ -29,11 +29,11 @@ ANSWERS = {
     },
     "ex-pixels-transpose": {
         "wrong": "E = hs.general_essential()[4]\nfx, fy, s, cx, cy = sp.symbols('f_x f_y s c_x c_y', real=True)\n"
-                 "Kl = Kr = sp.Matrix([[fx, s, cx], [0, fy, cy], [0, 0, 1]])\nF_swapped = Kr.inv() * E.T * Kl.inv().T",
+                 "Kl = Kr = sp.Matrix([[fx, s, cx], [0, fy, cy], [0, 0, 1]])\nG_swapped = Kr.inv() * E.T * Kl.inv().T",
         "alternative": "E = hs.general_essential()[4]\nfx, fy, s, cx, cy = sp.symbols('f_x f_y s c_x c_y', real=True)\n"
                        "gx, gy, t, dx, dy = sp.symbols('g_x g_y t d_x d_y', real=True)\n"
                        "Kl = sp.Matrix([[fx, s, cx], [0, fy, cy], [0, 0, 1]])\n"
-                       "Kr = sp.Matrix([[gx, t, dx], [0, gy, dy], [0, 0, 1]])\nF_swapped = (Kl.inv().T * E * Kr.inv()).T",
+                       "Kr = sp.Matrix([[gx, t, dx], [0, gy, dy], [0, 0, 1]])\nG_swapped = (Kl.inv().T * E * Kr.inv()).T",
     },
     "ex-pixels-noise": {
         "wrong": "sigma_expected = 0.5 / 500 * np.sqrt(2)\nsigma_measured = 0.5 / 500",
@@ -106,9 +106,9 @@ ANSWERS = {
                        "usable_rows = [i for i in range(3) if bbT[i, i] != 0]",
     },
     "ex-base-rank": {
-        "wrong": "b, q, R, B, E = hs.general_essential()\nM = hs.reduced(E * E.T)",
+        "wrong": "b, q, R, B, E = hs.general_essential()\nN = hs.reduced(E * E.T)",
         "alternative": "b, q, R, B, E = hs.general_essential()\n"
-                       "M = hs.reduced(-sp.Rational(1, 2) * (B * B).trace() * sp.eye(3) + B * B)   # E E^T = -B^2",
+                       "N = hs.reduced(-sp.Rational(1, 2) * (B * B).trace() * sp.eye(3) + B * B)   # E E^T = -B^2",
     },
     "ex-base-sign": {
         "wrong": "E = np.zeros((3, 3))\nE_other = np.zeros((3, 3))\nsame = True",
