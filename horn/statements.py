@@ -286,27 +286,65 @@ def _measured(*rows):
 ARGUED = _argued(
     # argued, 00-intro
     # argued, 01-notation
+    ("claim-swap-cameras", "01-notation",
+     "With the two cameras exchanged the pose is R' = R^T, b' = -R^T b, and its essential matrix is "
+     "[-R^T b]x R^T = E^T, because a rotation preserves cross products: [R^T b]x = R^T B R."),
     # argued, 02-pixels-to-rays
     # argued, 03-worked-example
     # argued, 04-coplanarity
+    ("claim-every-rotation", "04-coplanarity",
+     "Every rotation is M(q)/(q . q) for a non-zero quaternion q: by Euler's theorem it turns through some theta "
+     "about a unit axis w (det(R - I) = 0), that turn is Rodrigues' formula, and q = (cos theta/2, sin theta/2 w) "
+     "gives it; the half-turns have q0 = 0."),
     ("claim-coplanar-alpha-zero", "04-coplanarity",
      "If the rays meet (eq 1) with alpha = 0, then b = -beta r' and the triple product [l b r'] vanishes for every l."),
     # argued, 05-essential-matrix
     ("claim-jacobian-rank", "05-essential-matrix",
      "The Jacobian of (b, q) -> B M(q)/(q . q) has rank at most six wherever q != 0 (the scale of q is in its kernel), "
-     "rank six at the rational point b = (1, -2, 3), q = (1, 2, -1, 3), hence on a dense open set, and rank three at b = 0."),
+     "rank six at the rational point b = (1, -2, 3), q = (1, 2, -1, 3), hence on a dense open set, where by the "
+     "constant-rank theorem the map sends a small neighbourhood onto a six-dimensional manifold of essential "
+     "matrices; and rank three at b = 0."),
     ("claim-cubic-converse", "05-essential-matrix",
      "A non-zero real 3x3 matrix with 2 E E^T E - Tr(E E^T) E = 0 has singular values s, s, 0 with s > 0, and every such "
      "matrix is B R with |b| = s; so a non-zero matrix is essential exactly when it satisfies the cubic constraint."),
+    ("claim-scalar-test", "05-essential-matrix",
+     "For a real 3x3 E with det E = 0 and singular values s1, s2, 0, (Tr E E^T)^2 - 2 Tr((E E^T)^2) = -(s1^2 - s2^2)^2 "
+     "(claim-scalar/singular, with E E^T = U Sigma^2 U^T and U a rotation); so a non-zero E is essential exactly "
+     "when det E = 0 and this scalar vanishes (claim-det, claim-scalar, claim-cubic-converse)."),
+    ("claim-rank-one-test", "05-essential-matrix",
+     "A non-zero real 3x3 E is essential exactly when N = Tr(E E^T)/2 I - E E^T is an outer product b b^T: "
+     "eq 12 one way; the other way E E^T = (b . b) I - b b^T has eigenvalues b . b, b . b, 0 (claim-rank-one), "
+     "and claim-cubic-converse applies."),
+    ("claim-rank-one-bound", "05-essential-matrix",
+     "For a non-zero real 3x3 E with det E = 0, with b read off N by eq 13 from the row of its largest diagonal "
+     "element, the rank-one residual |N - b b^T|_F / (sqrt 2 Tr N) is at least the cubic residual delta/lambda "
+     "(the Schur complement of N_kk has determinant -lambda delta^2 / N_kk), with equality for diag(1, tau, 0)."),
     # argued, 06-baseline
+    ("claim-largest-diagonal", "06-baseline",
+     "For b != 0 the largest diagonal element of b b^T is at least b . b / 3, so it is not zero: the three "
+     "diagonal elements b_i^2 add up to the trace b . b."),
     # argued, 07-baseline-columns
+    ("claim-rotation-columns", "07-baseline-columns",
+     "The columns of a rotation satisfy r1 x r2 = r3, r2 x r3 = r1, r3 x r1 = r2 (orthonormal columns, and the "
+     "sign is the triple product [r1 r2 r3] = det R = +1); for a reflection each carries a minus sign."),
+    ("claim-largest-pair", "07-baseline-columns",
+     "For b != 0 the largest of e2 x e3, e3 x e1, e1 x e2 has length at least |b|^2 / sqrt(3), so it is not zero: "
+     "the lengths are |r_k . b| |b| and the (r_k . b)^2 add up to b . b."),
     # argued, 08-orientation
+    ("claim-wrong-cofactors", "08-orientation",
+     "For b != 0 and a rotation R, the matrix (C^T - B E) / (b . b) that eq 24 gives with the cofactor matrix "
+     "transposed is a rotation exactly when R^T b = +-b (exactly when R^T b b^T is symmetric), and then it is R."),
     # argued, 09-solutions
     ("claim-at-most-two", "09-solutions",
      "If E = B R with b != 0 and R a rotation, then any decomposition E = B' R' with R' a rotation has "
      "b' = b and R' = R_+, or b' = -b and R' = R_-: E alone fixes b b^T (claim-two/outer), and E with "
      "+-b fixes R (claim-two/rotation, eq 25)."),
     # argued, 10-how-many-solutions
+    ("claim-one-positive", "10-how-many-solutions",
+     "Under the hypotheses of claim-positive and with beta != 0, the depths under (-b, R_-) are (-kappa alpha, "
+     "kappa beta) (the depths are linear in the baseline, and F(-b) = F(b)); the four depth pairs have four "
+     "different sign patterns, so exactly one of the four combinations puts the point in front of both cameras. "
+     "l is parallel to F r' only for r' along b or a point equally far from both centres (b . b + 2 beta b . r' = 0)."),
     # argued, 11-svd-method
     # argued, 12-noisy-essential
     ("claim-nearest-singular-vectors", "12-noisy-essential",
@@ -315,6 +353,10 @@ ARGUED = _argued(
      "the nearest one with singular values s, s, 0 for a given s > 0 has the singular vectors of E~, and "
      "claim-nearest fits s."),
     # argued, 13-least-squares
+    ("claim-ls-variance", "13-least-squares",
+     "For unit rays with independent errors of mean zero and variance sigma^2 in each direction across each ray, "
+     "the residual t = l . (b x r') has, to first order in the errors, the variance sigma^2 D with "
+     "D = |b x r'|^2 + |b x l|^2 - 2 t^2 (from the perpendicular parts of b x r' and l x b, claim-ls-weights)."),
     ("claim-frozen-weights", "13-least-squares",
      "A stationary point of sum t_k^2 / D_k satisfies sum (t_k / D_k) grad t_k - (t_k^2 / 2 D_k^2) grad D_k = 0, "
      "while re-weighting with w_k = 1/D_k frozen during each step can rest only where sum (t_k / D_k) grad t_k = 0; "
@@ -324,6 +366,8 @@ ARGUED = _argued(
 
 #: Statements measured by an experiment, by chapter.
 MEASURED = _measured(
+    # measured, 00-intro
+    # measured, 01-notation
     # measured, 02-pixels-to-rays
     ("meas-opencv-fundamental", "02-pixels-to-rays",
      "On exact pixel pairs of a synthetic calibrated scene, OpenCV's findFundamentalMat(p_r, p_l) with "
@@ -331,18 +375,41 @@ MEASURED = _measured(
      "each up to scale and sign.",
      "after scaling to unit Frobenius norm and choosing the better sign, every entry of G and of E "
      "differs from OpenCV's by < 1e-8, on 30 pixel pairs", 30),
+    ("meas-opencv-skew", "02-pixels-to-rays",
+     "With OpenCV 5.1, undistortPoints ignored the skew of a camera matrix, and findEssentialMat given a camera "
+     "matrix with a skew of 2.5 px returned a wrong E, while E through findFundamentalMat's G was right.",
+     "on 30 exact pixel pairs: undistortPoints with and without the skew agree to < 1e-15 and differ from "
+     "horn.rays_from_pixels by > 1e-4; findEssentialMat's E differs from the true E by > 1e-5 and E through G "
+     "by < 1e-6 (unit Frobenius norm, better sign)", 30),
     ("meas-pixel-noise", "02-pixels-to-rays",
-     "One pixel of noise at focal length f = 1000 px becomes about 1/f radian of ray noise per direction "
-     "near the optical axis, and less towards the edge of the image.",
-     "per-direction RMS angular error within 4 degrees of the axis within 3% of sigma_px / f, and "
-     "smaller at 28-32 degrees than within 4 degrees, over 20000 rays", 20000),
+     "For the left camera, f = 1000 px and a 640 x 480 image, one pixel of noise became about 1/f radian of "
+     "ray noise per direction within 4 degrees of the optical axis, and less between 18 degrees and the "
+     "corners (21.8 degrees).",
+     "per-direction RMS angular error of 20000 rays drawn within 4 degrees of the axis within 3% of "
+     "sigma_px / f; that of the rays beyond 18 degrees among 20000 drawn uniformly over the image (about a "
+     "tenth of them) smaller than within 4 degrees", 20000),
     # measured, 03-worked-example
     ("meas-worked-zero-det", "03-worked-example",
-     "The triple-product determinant horn.det is exactly 0 for a share of random essential matrices; "
-     "there det(E) E^-T is the zero matrix, while the cross-product cofactors of horn.decompose still "
-     "give the rotation.",
-     "horn.det(E) == 0 for more than 1/10 of 1000 random essential matrices; for the first of them "
-     "det(E) E^-T is the zero matrix and horn.decompose recovers R to < 1e-12", 1000),
+     "The triple-product determinant horn.det is exactly 0 for a share of random essential matrices; for "
+     "each of them det(E) E^-T through np.linalg.inv is the zero matrix or has no inverse to use, while the "
+     "cross-product cofactors of horn.decompose still give the rotation.",
+     "horn.det(E) == 0 for more than 1/10 of 1000 random essential matrices; for every one of them "
+     "np.linalg.inv raises or det(E) E^-T is the zero matrix (which, depends on LAPACK), and "
+     "horn.decompose recovers R to < 1e-12", 1000),
+    # measured, 04-coplanarity
+    # measured, 05-essential-matrix
+    ("meas-rank-one-cubic", "05-essential-matrix",
+     "On random singular matrices U diag(1, tau, 0) V^T the rank-one residual was at most two and a half "
+     "times the cubic residual.",
+     "cubic residual - 1e-14 <= rank-one residual <= 2.5 x cubic residual + 1e-14 for each of 1000 matrices, "
+     "tau uniform in [0, 1], U and V random rotations", 1000),
+    ("meas-unconstrained-fit", "05-essential-matrix",
+     "Eight-point fits to 50 ray pairs whose left rays carry noise sigma in x and y had median cubic and "
+     "determinant residuals growing about in proportion to sigma, and the matrix eq 24 made of them missed "
+     "orthonormality by about as much as the cubic residual.",
+     "over 15 levels of sigma from 1e-8 to 1e-1, medians of 20 fits per level: cubic residual ~ sigma^p with "
+     "0.8 < p < 1.2, det residual ~ sigma^p with 0.7 < p < 1.2 and < 1/2 of the cubic one at each level, "
+     "max|R R^T - I| between 0.3 and 5 x the cubic residual at each level", 20),
     # measured, 06-baseline
     ("meas-largest-row", "06-baseline",
      "With b = (1, delta, 0.3) and E perturbed by a relative 1e-12, the row of b b^T with the largest diagonal element "
@@ -350,6 +417,12 @@ MEASURED = _measured(
      "median relative error from row 1 < 1e-10 at each of 21 values of delta; at delta = 1e-10 the median error "
      "from row 2 > 1000 x that from row 1", 200),
     # measured, 07-baseline-columns
+    ("meas-columns-rows", "07-baseline-columns",
+     "With E perturbed by a relative 1e-12 and R^T b = (1, 1/2, delta), the baseline from the largest column "
+     "cross product was slightly more accurate than the one from the largest row of b b^T.",
+     "median relative error from the largest cross product between 0.6 and 1 times that from the largest row, "
+     "at each of 21 values of delta from 1e-10 to 1 (0.72 to 0.91 measured); medians over 200 random rotations "
+     "per delta", 200),
     ("meas-largest-pair", "07-baseline-columns",
      "With E perturbed by a relative 1e-12, the baseline from the largest column cross product stays "
      "accurate at the level of the perturbation for R^T b = (1, 1/2, delta), while the fixed pair "
@@ -358,13 +431,23 @@ MEASURED = _measured(
      "21 values of delta from 1e-10 to 1; at delta = 1e-10 the fixed pair's median error > 1000 x the "
      "largest pair's; medians over 200 random rotations per delta", 200),
     # measured, 08-orientation
+    ("meas-wrong-cofactors", "08-orientation",
+     "With the cofactor matrix transposed, eq 24 gives matrices far from rotations for random essential matrices.",
+     "the largest absolute entry of R~ R~^T - I, R~ = (C^T - B E) / (b . b), is > 0.01 for each of 500 random E, "
+     "with a median > 0.5 (about 0.9 measured)", 500),
     ("meas-inverse-cofactors", "08-orientation",
      "The cofactor matrix from cross products of columns is accurate; det(E) E^-T through np.linalg.inv "
-     "is about as accurate where the inverse exists, but LU meets exact zeros, where there is no inverse.",
+     "is accurate too where the inverse exists, though less so (bounded by 1e-13 against 1e-14), but LU "
+     "meets exact zeros, where there is no inverse.",
      "relative error (to b . b) of the cross-product cofactors < 1e-14 for all 500 random E; of "
      "det(E) E^-T < 1e-13 wherever np.linalg.inv succeeds, on at least 100 of the 500; the triple-product "
      "det E is exactly 0 for more than a tenth; inv raises for an E with a zero row", 500),
     # measured, 10-how-many-solutions
+    ("meas-positive-per-matrix", "10-how-many-solutions",
+     "Of the essential matrices OpenCV's five-point solver returned for exact five-pair sets from random "
+     "scenes, none had more than one positive combination, and many had none.",
+     "over the essential matrices of 200 exact sets (938 in the book's run): none has more than one positive "
+     "combination, and between 1/5 and 3/5 have none (362, 39%, in the book's run)", 200),
     ("meas-positive-counts", "10-how-many-solutions",
      "With OpenCV's five-point solver, exact five-pair sets from random scenes had a positive pose (the "
      "true one) and often more than one; sets of five random ray pairs often had none.",
@@ -372,6 +455,13 @@ MEASURED = _measured(
      "than one; of 200 random sets: >= 3/10 have no positive pose", 200),
     # measured, 11-svd-method
     # measured, 12-noisy-essential
+    ("meas-projection-svd", "12-noisy-essential",
+     "On noisy eight-point estimates, Horn's formulas after the projection onto the nearest essential matrix "
+     "gave the same pose as the SVD method on the raw matrix, and the pipeline's median rotation error grew "
+     "about in proportion to the noise.",
+     "rotations and unit baselines of the two agree to < 1e-9 in each of 160 scenes of 100 ray pairs "
+     "(20 per level, 8 levels of sigma from 1e-5 to 10^-1.5); the median rotation error of the pipeline "
+     "fits sigma^p with 0.8 < p < 1.2 over the 8 levels", 160),
     ("meas-fitted-not-essential", "12-noisy-essential",
      "With ray noise sigma = 1e-3, the eight-point estimate is not essential, and the matrix eq 24 makes of it "
      "is not a rotation.",
@@ -384,6 +474,20 @@ MEASURED = _measured(
      "median gap / median rotation error > 0.3 at each of sigma = 1e-4, 1e-3, 1e-2 (about 0.5, 0.5, 0.6 measured), "
      "and the median gap grows like sigma^p with 0.8 < p < 1.2; 50 scenes of 100 ray pairs per level", 50),
     # measured, 13-least-squares
+    ("meas-ls-compare", "13-least-squares",
+     "In the comparison at 0.5, 1 and 2 px, every method's errors grew with the noise, the eight-point pipeline "
+     "and OpenCV USAC were close at 0.5 and 1 px, and at 2 px OpenCV's errors were the largest of the three.",
+     "median and 90th-percentile errors, rotation and baseline: increasing from level to level for each method; "
+     "OpenCV's / eight-point's between 2/3 and 1.5 at 0.5 and 1 px; at 2 px OpenCV's > both others'; "
+     "200 scenes of 50 points per level", 200),
+    ("meas-ls-points", "13-least-squares",
+     "At one pixel of noise and 15 to 120 points, every method's median error fell with the number of points, "
+     "least squares had the lowest at each count, and neither the eight-point pipeline nor OpenCV was ahead "
+     "at every count.",
+     "median rotation and baseline errors decreasing with the count for each method; least squares' < both "
+     "others' at each of 4 counts, its median rotation error <= 0.7 x the eight-point pipeline's; for rotation "
+     "and for baseline, the eight-point pipeline's median < OpenCV's at some but not all counts; 100 scenes "
+     "per count", 100),
     ("meas-ls-accuracy", "13-least-squares",
      "Least squares on the rays had the smallest median and 90th-percentile rotation and baseline errors of the "
      "three methods (eight-point + Horn, OpenCV USAC, least squares) at each of 0.5, 1 and 2 px of pixel noise.",
