@@ -56,8 +56,10 @@ def student_config(config):
 
 
 #: What the introduction says of the solutions, and what the course edition says instead.
-FOLDED = "the solutions are folded\n  away until you open them."
-LEFT_OUT = "this course edition leaves\n  the solutions out (the full book has them, folded away)."
+#: The introduction's sentence about the solutions, as words (line breaks may fall anywhere), and the
+#: course edition's instead.
+FOLDED = "with the solutions folded away until you open them."
+LEFT_OUT = "whose solutions this course edition leaves out (the full book has them, folded away)."
 
 
 def without_solutions(nb):
@@ -88,8 +90,9 @@ def student(out):
     for path in sorted(BOOK.glob("*.ipynb")):
         nb = without_solutions(nbformat.read(path, as_version=4))
         if path.stem == "00-intro":
-            cell = next(c for c in nb.cells if FOLDED in c.source)
-            cell.source = cell.source.replace(FOLDED, LEFT_OUT)
+            folded = re.compile(r"\s+".join(map(re.escape, FOLDED.split())))
+            cell = next(c for c in nb.cells if folded.search(c.source))
+            cell.source = folded.sub(LEFT_OUT, cell.source)
         nbformat.write(nb, out / "book" / path.name)
 
 

@@ -166,7 +166,8 @@ def test_course_edition_keeps_no_solution(tmp_path):
     config["launch_buttons"] = base["launch_buttons"]
     assert config == base
     intro = "".join(c.source for c in nbformat.read(tmp_path / "book" / "00-intro.ipynb", 4).cells)
-    assert "leaves\n  the solutions out" in intro and "folded\n  away until you open them" not in intro
+    words = " ".join(intro.split())
+    assert course.LEFT_OUT in words and course.FOLDED not in words
     for path in (tmp_path / "book").glob("*.ipynb"):
         nb = nbformat.read(path, 4)
         text = "".join(c.source for c in nb.cells)
