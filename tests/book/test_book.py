@@ -110,6 +110,18 @@ def test_display_math_stands_in_a_paragraph_of_its_own():
         assert "\\begin{equation}" not in text, f"{stem}: use $$ ... \\tag{{N}} $$, not a numbered environment"
 
 
+def test_no_line_of_inline_math_starts_like_a_list_item():
+    # Inside $...$ that spans lines, a line that starts with "+ ", "- " or "* " opens a list item:
+    # the math is cut in two and the page shows raw TeX.
+    for stem, text in markdown_cells():
+        for paragraph in re.split(r"\n\s*\n", text):
+            lines = paragraph.split("\n")
+            for i, line in enumerate(lines):
+                if i and re.match(r"\s*[-+*] ", line):
+                    open_math = "\n".join(lines[:i]).replace("$$", "").count("$") % 2
+                    assert not open_math, f"{stem}: inline math continues on a line that starts a list: {line[:60]!r}"
+
+
 def test_theorem_boxes_show_the_papers_number_and_none_of_their_own():
     boxes = 0
     for stem, text in markdown_cells():
