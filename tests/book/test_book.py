@@ -145,6 +145,8 @@ def test_every_link_to_a_theorem_box_names_it():
     for stem, text in markdown_cells():
         bare = re.findall(r"\{prf:ref\}`[^`<]+`", text)
         assert not bare, f"{stem}: {bare[:3]} shows only the kind of box: give it link text"
+        same = re.findall(r"\{prf:ref\}`\s*([^`<]+?)\s*<\1>`", text)     # sphinx-proof drops such text too
+        assert not same, f"{stem}: the link text of {same[:3]} is its label, which shows only the kind of box"
 
 
 #: Each chapter with a module of the same name, as book/06-baseline.ipynb has horn/baseline.py.
