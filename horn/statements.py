@@ -436,11 +436,10 @@ MEASURED = _measured(
      "the largest absolute entry of R~ R~^T - I, R~ = (C^T - B E) / (b . b), is > 0.01 for each of 500 random E, "
      "with a median > 0.5 (about 0.9 measured)", 500),
     ("meas-inverse-cofactors", "08-orientation",
-     "The cofactor matrix from cross products of columns is accurate; det(E) E^-T through np.linalg.inv "
-     "is accurate too where the inverse exists, though less so (bounded by 1e-13 against 1e-14), but LU "
-     "meets exact zeros, where there is no inverse.",
-     "relative error (to b . b) of the cross-product cofactors < 1e-14 for all 500 random E; of "
-     "det(E) E^-T < 1e-13 wherever np.linalg.inv succeeds, on at least 100 of the 500; the triple-product "
+     "The cofactor matrix from cross products of columns is accurate; det(E) E^-T through np.linalg.det and "
+     "np.linalg.inv needs the inverse of a singular matrix: where LU meets an exact zero there is none, and where "
+     "there is one its accuracy rests on the determinant and the inverse sharing their rounding (not asserted).",
+     "relative error (to b . b) of the cross-product cofactors < 1e-14 for all 500 random E; the triple-product "
      "det E is exactly 0 for more than a tenth; inv raises for an E with a zero row", 500),
     # measured, 10-how-many-solutions
     ("meas-positive-per-matrix", "10-how-many-solutions",
