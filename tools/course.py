@@ -13,11 +13,25 @@ Each exercise of a chapter is followed by a gated solution::
     code cell tagged "check"          asserts on what the solution computed
     ```{solution-end}
 
-Each assignment is an nbgrader source notebook: the answer cells are nbgrader solution cells, the
-checks are autograded test cells worth a point each (the check itself as hidden tests, with visible
-tests that say which names are missing), and an exercise that asks for an explanation or a
-derivation gets a manually graded answer cell. ``tests/book/test_assignments.py`` releases and
-autogrades them with nbgrader itself.
+Each assignment is an nbgrader source notebook.  Its first code cell installs horn from the wheel
+beside it where horn is missing.  Each exercise starts afresh (a locked cell forgets the earlier
+exercises' names and runs the chapter's set-up again); its answer cell is an nbgrader solution cell;
+its check is an autograded test cell worth a point.  The book's check cell has two parts, each
+opened by a comment line:
+
+    # Properties ...    asserts that any right answer passes (a shape, a symmetry, a unit norm, the
+                        condition it must satisfy): the assignment's visible tests
+    # Values ...        asserts that only the right answer passes: graded, never released
+
+Every assert carries a message that says what is wrong without giving the answer away.  The values
+go to ``grading/checks.py`` in the course directory, and the hidden test asks ``grading.failure``
+(``tools/grading.py``), which gives only the failed assert's message.  An exercise that asks for an
+explanation or a derivation gets a manually graded answer cell too.
+
+``make assignments`` may run again in the middle of a term: it rewrites ``source/``, ``grading/`` and
+``release/``, and leaves ``submitted/``, ``autograded/``, ``feedback/``, the gradebook and the
+instructor's ``nbgrader_config.py`` as they are.  ``tests/book/test_assignments.py`` runs a whole
+term on nbgrader itself.
 """
 import ast
 import builtins
@@ -25,10 +39,13 @@ import os
 import re
 import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import nbformat
 import yaml
+
+import distribution
 
 ROOT = Path(__file__).resolve().parent.parent
 BOOK = ROOT / "book"
@@ -130,7 +147,8 @@ def exercises(nb, with_prose=False):
 #: The names every assignment's set-up cell defines, which a check may read without an answer defining them.
 PROVIDED = {"np", "sp", "horn", "hs", "plt", "cv2", "math"}
 #: Statements that ask for words or a derivation by hand get a manually graded answer cell too.
-WRITTEN = re.compile(r"\b(explain|why|show that|by hand|derive|name the|say why)\b|\?", re.I)
+WRITTEN = re.compile(r"\b(explain|why|show that|by hand|derive|deduce|describe|in words|name the|say why)\b|\?",
+                     re.I)
 
 
 def written_answers(nb):
@@ -180,30 +198,75 @@ def exercise_numbers():
     return numbers
 
 
-def assignment(nb, stem, title, numbers=None):
-    """The chapter's exercises as one nbgrader source notebook: solutions, autograded and written parts."""
+#: The comment lines that split a book check cell into its visible and its graded part.
+PROPERTIES, VALUES = "# Properties", "# Values"
+
+
+def split_check(check):
+    """``(properties, values)`` of a book check cell: the asserts any right answer passes (the
+    assignment's visible tests) and those only the right answer passes (graded, never released)."""
+    lines = check.rstrip().splitlines()
+    starts = [k for k, line in enumerate(lines) if line.startswith(VALUES)]
+    if len(starts) != 1 or not lines[0].startswith(PROPERTIES):
+        raise ValueError(f"a check cell must open with a {PROPERTIES!r} line and have one {VALUES!r} line:\n{check}")
+    return "\n".join(lines[1:starts[0]]).strip(), "\n".join(lines[starts[0] + 1:]).strip()
+
+
+#: The hidden test of every exercise: the course's graded values, found in the course directory.
+GRADED = """### BEGIN HIDDEN TESTS
+import pathlib, sys                   # the course directory holds grading/, which is never released
+sys.path[:0] = [str(p) for p in pathlib.Path.cwd().parents if (p / "grading" / "checks.py").is_file()][:1]
+import grading
+failure = grading.failure({label!r}, globals())
+assert failure is None, failure
+### END HIDDEN TESTS"""
+
+#: The locked cell before each answer: the exercise starts from the chapter's set-up alone.
+FRESH = ("%reset -f\n# A fresh start: the names of earlier exercises are forgotten, and the chapter's set-up "
+         "runs again.\n")
+
+
+def chapter_setup(nb):
+    """The chapter's set-up cell (its first code cell after the install cell), without IPython magics."""
     context = next((c.source for c in nb.cells if c.cell_type == "code"
                     and "install" not in c.metadata.get("tags", [])), "")
     context = "\n".join(line for line in context.splitlines() if not line.lstrip().startswith("%"))
-    setup = context if "import horn" in context else f"{SETUP}\n{context}".rstrip()
+    return context if "import horn" in context else f"{SETUP}\n{context}".rstrip()
+
+
+def assignment(nb, stem, title, numbers=None, wheel=None):
+    """The chapter's exercises as one nbgrader source notebook: an install cell (for ``wheel``, the
+    file name of horn's wheel beside the notebook), and for each exercise a fresh set-up, the
+    answer cell, a written answer where one is asked for, and the test cell."""
+    setup = chapter_setup(nb)
     provided = _defined(setup)
     cells = [nbformat.v4.new_markdown_cell(
         f"# Assignment {stem[:2]}: {title}\n\n"
         "The exercises of the chapter of the same name, numbered as in the book. For each one:\n\n"
+        "* run the locked cell above the answer cell: each exercise starts afresh from the chapter's "
+        "set-up, so nothing from an earlier exercise carries over;\n"
         "* write your code in the answer cell, which names the variables the tests read, replacing "
         "`raise NotImplementedError()`;\n"
-        "* run the test cell below it: it says what is missing or wrong, and more tests run when the "
-        "assignment is graded;\n"
+        "* run the test cell below it: it checks what any right answer has (a shape, a symmetry, a "
+        "unit length, the condition it must satisfy) and says what is missing or wrong; the values "
+        "themselves are checked when the assignment is graded, and the feedback says what was wrong, "
+        "not what the answer is;\n"
         "* where the exercise asks you to explain or derive, write your answer in the text cell "
         "marked `YOUR ANSWER HERE`; it is graded by hand.\n\n"
-        "Symbolic answers must be exact: write $\\tfrac12$ as `sp.Rational(1, 2)`, not `0.5`.",
-        metadata=_nbgrader(f"{stem}-intro")),
-             nbformat.v4.new_code_cell(setup, metadata=_nbgrader(f"{stem}-setup"))]
+        "Symbolic answers must be exact: write $\\tfrac12$ as `sp.Rational(1, 2)`, not `0.5`.\n\n"
+        "On a machine without horn, the first code cell installs it, and what the assignment needs, "
+        "from the wheel that comes with the assignment.",
+        metadata=_nbgrader(f"{stem}-intro"))]
+    if wheel:
+        cells.append(nbformat.v4.new_code_cell(distribution.install_source(wheel),
+                                               metadata=_nbgrader(f"{stem}-install")))
     for label, statement, solution, check, prose in exercises(nb, with_prose=True):
+        properties, _ = split_check(check)
         needed = names_read(check, provided)
         number = f" {numbers[label]}" if numbers else ""
         cells.append(nbformat.v4.new_markdown_cell(f"## Exercise{number} (`{label}`)\n\n{_plain(statement)}",
                                                    metadata=_nbgrader(f"{label}-statement")))
+        cells.append(nbformat.v4.new_code_cell(FRESH + setup, metadata=_nbgrader(f"{label}-setup")))
         header = f"# Your answer defines: {', '.join(needed)}\n" if needed else ""
         cells.append(nbformat.v4.new_code_cell(header + solution,
                                                metadata=_nbgrader(f"{label}-answer", solution=True, locked=False)))
@@ -213,48 +276,53 @@ def assignment(nb, stem, title, numbers=None):
                 metadata=_nbgrader(f"{label}-written", grade=True, solution=True, locked=False, points=1)))
         visible = "".join(f"assert {name!r} in globals(), \"define {name} in the answer cell above\"\n"
                           for name in needed)
-        cells.append(nbformat.v4.new_code_cell(
-            f"{visible}### BEGIN HIDDEN TESTS\n{check.rstrip()}\n### END HIDDEN TESTS",
-            metadata=_nbgrader(f"{label}-check", grade=True, points=1)))
+        cells.append(nbformat.v4.new_code_cell(f"{visible}{properties}\n{GRADED.format(label=label)}",
+                                               metadata=_nbgrader(f"{label}-check", grade=True, points=1)))
     out = nbformat.v4.new_notebook(cells=cells)
     out.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     return out
 
 
-NBGRADER_CONFIG = """c = get_config()
-c.CourseDirectory.course_id = "horn"
-c.CourseDirectory.root = {root!r}
-"""
-
-
 def assignments(out):
-    """An nbgrader course directory: ``nbgrader_config.py`` and ``source/<chapter>/<chapter>.ipynb``."""
+    """An nbgrader course directory, made or brought up to date: ``nbgrader_config.py`` (only if
+    missing), ``grading/`` and ``source/<chapter>/`` with the notebook and horn's wheel.  Nothing
+    that students or graders made (``submitted/``, ``autograded/``, ``feedback/``, the gradebook)
+    is touched."""
     out = Path(out).resolve()
-    shutil.rmtree(out, ignore_errors=True)
-    (out / "source").mkdir(parents=True)
-    (out / "nbgrader_config.py").write_text(NBGRADER_CONFIG.format(root=str(out)), encoding="utf-8")
-    written, numbers = [], exercise_numbers()
-    for path in sorted(BOOK.glob("*.ipynb")):
-        nb = nbformat.read(path, as_version=4)
-        if not exercises(nb):
-            continue
-        title = next(c.source.splitlines()[0].lstrip("# ") for c in nb.cells if c.cell_type == "markdown")
-        folder = out / "source" / path.stem
-        folder.mkdir()
-        nbformat.write(assignment(nb, path.stem, title, numbers), folder / path.name)
-        written.append(path.stem)
+    (out / "source").mkdir(parents=True, exist_ok=True)
+    if not (out / "nbgrader_config.py").exists():
+        shutil.copy(ROOT / "tools" / "nbgrader_config.py", out / "nbgrader_config.py")
+    (out / "grading").mkdir(exist_ok=True)
+    shutil.copy(ROOT / "tools" / "grading.py", out / "grading" / "__init__.py")
+    shutil.copy(ROOT / "tools" / "grading_cells.py", out / "grading" / "cells.py")
+    written, numbers, checks = [], exercise_numbers(), {}
+    with tempfile.TemporaryDirectory() as tmp:
+        wheel = distribution.build_wheel(tmp)
+        for path in sorted(BOOK.glob("*.ipynb")):
+            nb = nbformat.read(path, as_version=4)
+            if not exercises(nb):
+                continue
+            title = next(c.source.splitlines()[0].lstrip("# ") for c in nb.cells if c.cell_type == "markdown")
+            folder = out / "source" / path.stem
+            shutil.rmtree(folder, ignore_errors=True)      # made from the book: edit the chapter, not this
+            folder.mkdir()
+            nbformat.write(assignment(nb, path.stem, title, numbers, wheel.name), folder / path.name)
+            shutil.copy(wheel, folder / wheel.name)
+            checks.update((label, split_check(check)[1]) for label, _, _, check in exercises(nb))
+            written.append(path.stem)
+    (out / "grading" / "checks.py").write_text(
+        '"""The graded values of every exercise, made by tools/course.py from the book\'s check cells."""\n'
+        f"CHECKS = {checks!r}\n", encoding="utf-8")
     return written
 
 
 def api(course):
     """nbgrader's own Python API (what its command line and formgrader run) on a course directory,
-    in this process: no start-up of a new nbgrader process for each step."""
+    in this process, with the course's own ``nbgrader_config.py``."""
     from nbgrader.apps import NbGraderAPI
     from nbgrader.coursedir import CourseDirectory
-    from traitlets.config import Config
-    config = Config()
-    config.CourseDirectory.root = str(Path(course).resolve())
-    config.CourseDirectory.course_id = "horn"
+    from traitlets.config.loader import PyFileConfigLoader
+    config = PyFileConfigLoader("nbgrader_config.py", path=str(Path(course).resolve())).load_config()
     tools = str(Path(sys.executable).parent)         # nbgrader runs alembic, from the venv, on its gradebook
     if tools not in os.environ.get("PATH", "").split(os.pathsep):
         os.environ["PATH"] = tools + os.pathsep + os.environ.get("PATH", "")
@@ -283,9 +351,16 @@ def release(course, names=None):
 
 
 def autograde(course, name, student="*"):
-    """``nbgrader autograde`` of one assignment for every submitted student (or one), students created as needed."""
+    """``nbgrader autograde`` of one assignment for every submitted student (or one), students created
+    as needed; nbgrader's result, with its log."""
     grader = api(course)
-    _done(lambda: grader.autograde(name, student, force=True, create=True), f"autograde {name}")
+    return _done(lambda: grader.autograde(name, student, force=True, create=True), f"autograde {name}")
+
+
+def feedback(course, name, student=None):
+    """``nbgrader generate_feedback`` of one assignment for every autograded student (or one)."""
+    grader = api(course)
+    return _done(lambda: grader.generate_feedback(name, student, force=True), f"generate_feedback {name}")
 
 
 if __name__ == "__main__":

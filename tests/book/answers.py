@@ -103,17 +103,20 @@ ANSWERS = {
     "ex-base-rect": {
         "wrong": "E = horn.essential([1, 0, 0], np.eye(3))\nbbT = E @ E.T\nusable_rows = [1, 2]",
         "alternative": "bbT = np.outer([1.0, 0, 0], [1.0, 0, 0])\n"
-                       "usable_rows = [i for i in range(3) if bbT[i, i] != 0]",
+                       "usable_rows = [i + 1 for i in range(3) if bbT[i, i] != 0]",
     },
     "ex-base-rank": {
-        "wrong": "b, q, R, B, E = hs.general_essential()\nN = hs.reduced(E * E.T)",
+        "wrong": "b, q, R, B, E = hs.general_essential()\ndef right_side(E):\n    return E * E.T",
         "alternative": "b, q, R, B, E = hs.general_essential()\n"
-                       "N = hs.reduced(-sp.Rational(1, 2) * (B * B).trace() * sp.eye(3) + B * B)   # E E^T = -B^2",
+                       "def right_side(E):\n    M = E * E.T\n    return M.trace() / 2 * sp.eye(3) - M",
     },
     "ex-base-sign": {
-        "wrong": "E = np.zeros((3, 3))\nE_other = np.zeros((3, 3))\nsame = True",
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(1))\n"
+                 "b_other, R_other = -b, R                 # the rotation kept\n"
+                 "E_other = horn.essential(b_other, R_other)\nsame = True",
         "alternative": "E, b, R = horn.random_essential(np.random.default_rng(7))\n"
-                       "sol = horn.decompose(E)\nE_other = horn.essential(sol.b[1], sol.R[1])\n"
+                       "sol = horn.decompose(E)\nk = int(np.argmin([np.abs(bk + b).max() for bk in sol.b]))\n"
+                       "b_other, R_other = sol.b[k], sol.R[k]\nE_other = horn.essential(b_other, R_other)\n"
                        "same = bool(np.allclose(horn.baseline_from_essential(E), horn.baseline_from_essential(E_other)))",
     },
     # 07 baseline from columns
@@ -257,18 +260,21 @@ ANSWERS = {
                        "b_other = -horn.relative_orientation(l_, r_, b0=fit.b, R0=fit.R, weights='none').b",
     },
     "ex-ls-residual": {
-        "wrong": "rms_predicted = 1.0\nrms_measured = 1.0",
+        "wrong": "rms_predicted = np.sqrt(2) / f         # the noise of both images added\n"
+                 "s_ = horn.synthetic_scene(np.random.default_rng(4), 100)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
+                 "fit = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K))\n"
+                 "rms_measured = float(np.sqrt(np.mean(fit.residuals**2)))",
         "alternative": "rms_predicted = 1e-3\ns_ = horn.synthetic_scene(np.random.default_rng(4), 100)\n"
                        "p_l, p_r = noisy_pixels(s_, 1.0)\n"
-                       "res = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)).residuals\n"
-                       "rms_measured = float(np.linalg.norm(res) / np.sqrt(res.size))",
+                       "fit = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K))\n"
+                       "rms_measured = float(np.linalg.norm(fit.residuals) / np.sqrt(fit.residuals.size))",
     },
     "ex-ls-tangent": {
-        "wrong": "b_ = hs.vector('b')\nd1, d2 = sp.symbols('delta_1 delta_2', real=True)\nu_ = hs.vector('u')\n"
-                 "step = d1 * u_\nexcess = (b_ + step).dot(b_ + step) - 1 - step.dot(step)",
+        "wrong": "b_unit = hs.vector('b')                 # not a unit vector\nd1, d2 = sp.symbols('delta_1 delta_2', real=True)\n"
+                 "u_ = hs.vector('u')\nstep = d1 * u_\nexcess = (b_unit + step).dot(b_unit + step) - 1 - step.dot(step)",
         "alternative": "q_ = sp.symbols('q0:4', real=True)\nR_ = hs.rotation_from_quaternion(q_)\n"
                        "d1, d2 = sp.symbols('delta_1 delta_2', real=True)\nstep = R_ * sp.Matrix([0, d1, d2])\n"
-                       "excess = (R_[:, 0] + step).dot(R_[:, 0] + step) - 1 - (d1**2 + d2**2)",
+                       "b_unit = R_[:, 0]\nexcess = (b_unit + step).dot(b_unit + step) - 1 - (d1**2 + d2**2)",
     },
     # 14 degenerate configurations
     "ex-degen-rotation": {
@@ -284,9 +290,46 @@ ANSWERS = {
     },
     "ex-degen-centres": {
         "wrong": "M = sp.Matrix(3, 3, sp.symbols('m0:9', real=True))\nb = hs.vector('b')\n"
-                 "at_left = (b.T * M * b)[0]\nat_right = sp.Integer(0)",
-        "alternative": "M = sp.Matrix(3, 3, sp.symbols('m0:9', real=True))\nb = hs.vector('b')\n"
-                       "P_ = sp.Symbol('s') * b\nform = (P_.T * M * (P_ - b))[0]\n"
-                       "at_left, at_right = form.subs('s', 0), form.subs('s', 1)",
+                 "form = lambda P: (P.T * M * (P + b))[0]\nat_left, at_right = form(sp.zeros(3, 1)), form(b)",
+        "alternative": "M = sp.Matrix(3, 3, sp.symbols('m0:9', real=True))\nt = hs.vector('t')      # the baseline, named t\n"
+                       "def form(P):\n    return sp.expand((P.T * M * (P - t))[0])\n\n"
+                       "at_left, at_right = form(sp.zeros(3, 1)), form(t)",
     },
+}
+
+#: Answers that instructors saw students submit, each with the grade a fair check gives it:
+#: ``{label: [(earns the point, answer), ...]}``.  The k-th answer of every exercise goes into one
+#: more student's notebook ("more-k"), the other exercises left as released.
+MORE = {
+    # Python's index of the row, where the statement asks for the row numbers of the text
+    "ex-base-rect": [(False, "E = horn.essential([1, 0, 0], np.eye(3))\n"
+                             "bbT = 0.5 * np.trace(E @ E.T) * np.eye(3) - E @ E.T\nusable_rows = [0]"),
+                     # a numeric b of one's own, which once broke the next exercise's use of the set-up's b
+                     (True, "b = np.array([1.0, 0.0, 0.0])\nE = horn.essential(b, np.eye(3))\n"
+                            "bbT = 0.5 * np.trace(E @ E.T) * np.eye(3) - E @ E.T\nusable_rows = [1]")],
+    # the answer typed in instead of the right side of eq 12; and the set-up's b and R used as given
+    "ex-base-rank": [(False, "b, q, R, B, E = hs.general_essential()\ndef right_side(E):\n    return b * b.T"),
+                     (True, "E = hs.skew(b) * R\n\ndef right_side(A):\n"
+                            "    return sp.Rational(1, 2) * (A * A.T).trace() * sp.eye(3) - A * A.T")],
+    # the same matrix copied, and the flag set by hand
+    "ex-base-sign": [(False, "E, b, R = horn.random_essential(np.random.default_rng(1))\nE_other = E.copy()\nsame = True")],
+    # the coplanarity condition of a baseline of one's own, named t
+    "ex-cop-parallel": [(True, "k = sp.Symbol('k', real=True)\nt = hs.vector('t')\nl = hs.vector('l')\n"
+                               "r = k * R.T * t\ncondition = (l.T * hs.skew(t) * R * r)[0]")],
+    # the adjugate as sympy gives it, unreduced (it must be graded well within nbgrader's time limit)
+    "ex-or-adj": [(True, "b, q, R, B, E = hs.general_essential()\nadj = E.adjugate()")],
+    # a general rotation from three Euler angles, written with sp.cos and sp.sin
+    "ex-svd-prove": [(True, "th, ph, ps = sp.symbols('theta phi psi', real=True)\n"
+                            "Rz = lambda x: sp.Matrix([[sp.cos(x), -sp.sin(x), 0], [sp.sin(x), sp.cos(x), 0], [0, 0, 1]])\n"
+                            "Ry = lambda x: sp.Matrix([[sp.cos(x), 0, sp.sin(x)], [0, 1, 0], [-sp.sin(x), 0, sp.cos(x)]])\n"
+                            "Q = -(Rz(th) * Ry(ph) * Rz(ps))\na = hs.vector('a')\n"
+                            "lhs = hs.skew(Q * a)\nrhs = -Q * hs.skew(a) * Q.T")],
+    # a prediction that allows for the five degrees of freedom of the fit; values typed in
+    "ex-ls-residual": [(True, "n = 100\nrms_predicted = np.sqrt((n - 5) / n) / f\n"
+                              "s_ = horn.synthetic_scene(np.random.default_rng(21), n)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
+                              "fit = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K))\n"
+                              "rms_measured = float(np.sqrt(np.mean(fit.residuals**2)))"),
+                       (False, "rms_predicted = 1e-3\nrms_measured = 0.9e-3")],
+    # the value typed in
+    "ex-ls-tangent": [(False, "excess = sp.Integer(0)")],
 }

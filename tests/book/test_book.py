@@ -1,12 +1,15 @@
 """The book's table of contents, its notebooks and their hygiene agree."""
 import json
 import re
+import sys
 from pathlib import Path
 
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 BOOK = ROOT / "book"
+sys.path.insert(0, str(ROOT / "tools"))
+import distribution  # noqa: E402
 
 
 def toc_files():
@@ -267,7 +270,8 @@ def test_every_vector_an_exercise_states_is_the_one_its_solution_uses():
 
 
 def test_every_notebook_with_code_installs_horn_where_it_is_missing():
-    """The first code cell installs horn from the book's own repository (Colab), hidden from the pages."""
+    """The first code cell installs horn with its book extras from the book's own repository (Colab),
+    hidden from the pages: the one cell ``tools/distribution.py`` writes."""
     url = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
     with_code = 0
     for path in sorted(BOOK.glob("*.ipynb")):
@@ -277,7 +281,7 @@ def test_every_notebook_with_code_installs_horn_where_it_is_missing():
         with_code += 1
         first = code[0]
         assert {"remove-cell", "install"} <= set(first["metadata"].get("tags", [])), path.name
-        assert f"git+{url}" in "".join(first["source"]) and not first["outputs"], path.name
+        assert "".join(first["source"]) == distribution.install_source(f"git+{url}") and not first["outputs"], path.name
     assert with_code >= 14
 
 

@@ -1,0 +1,60 @@
+"""How a notebook installs horn where it is missing: the distribution's name, its extras, and the
+install cell, written once for the book's chapters and for the released assignments.
+
+The import name is ``horn``; the distribution is ``horn-essential-matrix``, a name no other package
+on the registry has (``pip install horn`` would fetch an unrelated package).  The ``book`` extra
+brings what the chapters and assignments import besides numpy: sympy, matplotlib and OpenCV.
+"""
+DIST = "horn-essential-matrix"
+EXTRAS = "book"
+
+
+def install_source(where):
+    """The install cell's source.  ``where`` is a ``git+https://...`` address (the book, on Colab or
+    Binder) or the file name of the wheel that sits beside a released assignment."""
+    requirement = f"{DIST}[{EXTRAS}] @ {where}" if where.startswith("git+") else f"./{where}[{EXTRAS}]"
+    return (f"# Where horn is not installed (on Colab, say), install it and what the notebook needs ({EXTRAS} extras).\n"
+            "import importlib.metadata\n"
+            "import subprocess\n"
+            "import sys\n"
+            "\n"
+            "try:\n"
+            f"    importlib.metadata.distribution(\"{DIST}\")\n"
+            "except importlib.metadata.PackageNotFoundError:\n"
+            f"    subprocess.run([sys.executable, \"-m\", \"pip\", \"install\", \"--quiet\", \"{requirement}\"], check=True)")
+
+
+def build_wheel(dest):
+    """Build the distribution's wheel into the folder ``dest`` and return its path.
+
+    Offline and quick: no build isolation (setuptools and wheel come from the running environment)
+    and no dependencies.  The build runs on a copy of what the wheel is made of (``pyproject.toml``,
+    the README it names, the ``horn`` package), so that it leaves no ``build/`` or ``*.egg-info``
+    in the checkout and two builds at the same time do not share a build folder."""
+    import shutil
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    dest = Path(dest).resolve()
+    dest.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory() as tmp:
+        project = Path(tmp) / "project"
+        project.mkdir()
+        for name in ("pyproject.toml", "README.md"):
+            shutil.copy(root / name, project / name)
+        shutil.copytree(root / "horn", project / "horn", ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+        built = Path(tmp) / "wheel"
+        result = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
+                                 "--no-index", "--quiet", "-w", str(built), str(project)],
+                                capture_output=True, text=True)
+        if result.returncode:
+            raise RuntimeError(f"building the wheel of {DIST} failed:\n{result.stdout}\n{result.stderr}")
+        wheels = sorted(built.glob("*.whl"))
+        if len(wheels) != 1:
+            raise RuntimeError(f"building the wheel of {DIST} made {[w.name for w in wheels]}, not one wheel")
+        target = dest / wheels[0].name
+        shutil.copy(wheels[0], target)
+    return target
