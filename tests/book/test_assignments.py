@@ -47,7 +47,7 @@ from answers import ANSWERS, MORE  # noqa: E402
 
 CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exercises(nbformat.read(p, 4)))
 EXERCISES = {name: course.exercises(nbformat.read(ROOT / "book" / f"{name}.ipynb", 4)) for name in CHAPTERS}
-#: The time limit of each cell when the tests grade: half nbgrader's default of 30 s.
+#: The time limit of each cell when the tests grade, half nbgrader's default of 30 s.
 TIMEOUT = 15
 
 #: One chapter's assignment at a time, each on one worker (``--dist loadgroup``), graded once.

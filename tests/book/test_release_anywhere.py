@@ -35,7 +35,7 @@ import course  # noqa: E402
 import distribution  # noqa: E402
 
 CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exercises(nbformat.read(p, 4)))
-#: What the assignments import besides horn, by import name: what the ``book`` extra must bring.
+#: What the assignments import besides horn, by import name, which the ``book`` extra must bring.
 IMPORTS = ("numpy", "sympy", "matplotlib", "cv2")
 
 pytestmark = pytest.mark.xdist_group("release-anywhere")
