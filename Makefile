@@ -5,13 +5,16 @@
 #                 tests, and nbval of one notebook with its proofs checked: make quick NB=book/06-baseline.ipynb
 # make notebooks  re-execute every notebook in place (authors, after editing a chapter)
 # make student    the course edition, every solution removed, into _build/student/_build/html, then its
-#                 pages in the browser (needs chromium)
-# make assignments  the nbgrader course in _build/course: source/ (with solutions) and release/ (for students)
+#                 pages in the browser (needs chromium, and npm for axe-core)
+# make assignments  the nbgrader course in $(COURSE) (default _build/course): source/ (with solutions),
+#                 grading/ (the hidden checks) and release/ (for students); run again mid-term, it keeps
+#                 submissions, grades, feedback and the instructor's nbgrader_config.py
+# make formgrader JupyterLab on the course, opened at nbgrader's formgrader (grade, give feedback)
 # make lab        JupyterLab from the venv, to open the notebooks
 # make portable   the portability passes: BLAS/LAPACK results perturbed, numpy's SIMD dispatch
 #                 switched off; no stored output may change, and the second run must print what
 #                 make test's run printed, figures included
-# make browser    open every page of the built book in headless Chromium (after make book)
+# make browser    open every page of the built book in headless Chromium (after make book; needs npm)
 # make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
 
@@ -28,8 +31,11 @@ NBVAL  := --nbval --nbval-current-env --nbval-sanitize-with book/sanitize.cfg
 LEDGER := book/18-proof-ledger.ipynb
 PROOFS := tests/book/test_proof_ledger.py
 NB     ?= book/06-baseline.ipynb
+COURSE ?= _build/course
+# nbgrader starts alembic (its gradebook's migrations) by name: the venv's bin/ goes first on PATH.
+WITH_VENV := PATH="$(abspath $(VENV))/bin:$$PATH"
 
-.PHONY: install test quick portable book student assignments lab browser notebooks bench clean
+.PHONY: install test quick portable book student assignments formgrader lab browser notebooks bench clean
 
 $(STAMP): requirements.txt requirements-course.txt pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -54,19 +60,31 @@ book: $(STAMP)
 	rm -rf _build/html
 	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
 
-student: $(STAMP)
+# axe-core, the accessibility rules of the browser test: exactly what browser/package-lock.json pins.
+AXE := browser/node_modules/.installed
+
+$(AXE): browser/package.json browser/package-lock.json
+	@command -v npm >/dev/null || { echo "npm is not installed (Debian: apt-get install npm)"; exit 1; }
+	cd browser && npm ci --ignore-scripts --no-audit --no-fund
+	touch $(AXE)
+
+student: $(STAMP) $(AXE)
 	rm -rf _build/student
 	$(PY) tools/course.py student _build/student/src
 	$(VENV)/bin/jupyter-book build _build/student/src --path-output _build/student --builder html -W -n --keep-going
 	BROWSER_EDITIONS=course $(PY) -m pytest -n auto browser
 
 assignments: $(STAMP)
-	$(PY) tools/course.py assignments _build/course
+	$(WITH_VENV) $(PY) tools/course.py assignments $(COURSE)
+
+formgrader: $(STAMP)
+	test -f $(COURSE)/nbgrader_config.py || $(MAKE) assignments
+	cd $(COURSE) && $(WITH_VENV) jupyter-lab --ServerApp.default_url=/formgrader --allow-root
 
 lab: $(STAMP)
 	$(VENV)/bin/jupyter-lab book
 
-browser: $(STAMP)
+browser: $(STAMP) $(AXE)
 	$(PY) -m pytest -n auto browser
 
 notebooks: $(STAMP)

@@ -122,7 +122,24 @@ async () => {
     .map((a) => a.textContent.trim())
     .filter((t) => /^(Theorem|Lemma|Proposition|Definition|Remark|Corollary|Claim|Proof|Example)\s*$/.test(t));
 
-  // 10. Everything else the old checks read.
+  // 10. Every formula keeps what a screen reader reads (MathJax 3's assistive MathML): beside the
+  //     drawn formula, which is hidden from assistive technology, a <math> copy, hidden from the eye only.
+  const assistive = [];
+  const texOf = new Map([...(mathjax ? mathjax.startup.document.math : [])].map((item) => [item.typesetRoot, item.math]));
+  for (const box of document.querySelectorAll("mjx-container")) {
+    const drawn = box.querySelector(":scope > mjx-math");
+    const copy = box.querySelector(":scope > mjx-assistive-mml");
+    const math = copy && copy.querySelector(":scope > math");
+    const style = copy && getComputedStyle(copy);
+    const problem = !math || !math.textContent.trim() ? "has no assistive MathML"
+      : (style.display === "none" || style.visibility === "hidden") && getComputedStyle(box).visibility === "visible"
+        ? "hides its assistive MathML from screen readers"         // not when the whole formula is folded away
+      : !drawn || drawn.getAttribute("aria-hidden") !== "true" ? "lets screen readers read the drawn formula too"
+      : null;
+    if (problem) assistive.push(`${(texOf.get(box) || box.textContent).trim().replace(/\s+/g, " ").slice(0, 60)} ${problem}`);
+  }
+
+  // 11. Everything else the old checks read.
   const errorBoxes = main.querySelectorAll(".system-message, .problematic").length;
   const typeset = document.querySelectorAll("mjx-container").length;
   const ledger = [...main.querySelectorAll("table tr")].map((tr) => {
@@ -131,5 +148,5 @@ async () => {
   }).filter((x) => x !== null);
   return { tex, tags, boxes, mathErrors, overflow: overflow.slice(0, 20), overflowCount: overflow.length,
            pageWidth, viewport: vw, figures, errorBoxes, cellLabels, searchFields, typeset, displays, ledger, bareRefs,
-           text: main.innerText };
+           assistive, text: main.innerText };
 }

@@ -13,13 +13,23 @@ the test fails if:
 - a figure's alt text is empty or a file name, or its image has fewer than 1.5 pixels per CSS pixel;
 - a request goes to a host other than localhost;
 - a proof cell or a numeric-check cell lacks its label, or the page shows two search fields;
-- fewer equations are typeset than the page's source holds, or a Sphinx error box shows.
+- fewer equations are typeset than the page's source holds, or a Sphinx error box shows;
+- a formula lacks MathJax's assistive MathML, the copy of it that screen readers read;
+- axe-core finds a violation of WCAG 2.1 A or AA (at both widths, as the layouts differ; at 1280 px
+  the colour rules again in dark mode, which the theme's switch offers every reader);
+- with the keyboard alone: the first Tab does not reach the skip link, or after it (Enter), a Tab
+  does not move the focus to the next element in document order, on screen, with a visible focus
+  indicator (pixels around it change), or Shift+Tab does not go back.
 
-Internal links and images must resolve, and the proof ledger must list eqs 1-29.  Screenshots of
-every page at both widths go to ``_build/screenshots/<edition>/``.
+axe-core is the version that ``browser/package-lock.json`` pins; ``make browser`` and ``make student``
+install it into ``browser/node_modules`` (``npm ci``).  Internal links and images must resolve, and
+the proof ledger must list eqs 1-29.  Screenshots of every page at both widths go to
+``_build/screenshots/<edition>/``.
 """
 import functools
 import http.server
+import io
+import json
 import os
 import re
 import shutil
@@ -28,6 +38,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 import pytest
+from PIL import Image, ImageChops
 from playwright.sync_api import sync_playwright
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -42,7 +53,15 @@ FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE localhost, EXCLUDE 127.0.0.1"]
 WIDTHS = {"desktop": 1280, "phone": 390}
-INSPECT = (Path(__file__).parent / "inspect_page.js").read_text(encoding="utf-8")
+HERE = Path(__file__).parent
+INSPECT = (HERE / "inspect_page.js").read_text(encoding="utf-8")
+FOCUS = (HERE / "focus.js").read_text(encoding="utf-8")
+#: The success criteria of WCAG 2.0 and 2.1 at levels A and AA, as axe-core tags its rules.
+WCAG_AA = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
+#: The rules whose outcome depends on the colours: run again in dark mode.
+COLOUR_RULES = ["color-contrast", "link-in-text-block"]
+TABS = 16           # Tab presses after the skip link: the article's header buttons, then its content
+FOCUS_PIXELS = 30   # pixels around an element that must change when it takes the focus
 
 # A missing book or browser is a failure, never a skip: a green run must mean the pages were read.
 for _edition, _html in EDITIONS.items():
@@ -51,6 +70,23 @@ for _edition, _html in EDITIONS.items():
                     "(make book, make student)", pytrace=False)
 if CHROMIUM is None:
     pytest.fail("chromium is not installed (Debian: apt-get install chromium)", pytrace=False)
+
+
+def _axe():
+    """axe-core's script, at the version the lock file pins."""
+    pinned = json.loads((HERE / "package-lock.json").read_text(encoding="utf-8"))["packages"]["node_modules/axe-core"]
+    installed = HERE / "node_modules" / "axe-core"
+    try:
+        version = json.loads((installed / "package.json").read_text(encoding="utf-8"))["version"]
+    except FileNotFoundError:
+        version = None
+    if version != pinned["version"]:
+        pytest.fail(f"browser/node_modules holds axe-core {version}, not {pinned['version']}: "
+                    "make browser installs it (npm ci in browser/)", pytrace=False)
+    return (installed / "axe.min.js").read_text(encoding="utf-8")
+
+
+AXE = _axe()
 
 
 def pages_of(html):
@@ -116,6 +152,7 @@ def problems(seen, source):
                       ("mathErrors", "MathJax errors"), ("figures", "figures"), ("console", "console errors"),
                       ("cellLabels", "proof and check cells"),
                       ("bareRefs", "links to theorem boxes that show only the kind of box"),
+                      ("assistive", "formulas without what screen readers read"),
                       ("blocked", "requests to other hosts")]:
         if seen[key]:
             found.append(f"{what}: " + "; ".join(map(str, seen[key][:8])))
@@ -129,6 +166,107 @@ def problems(seen, source):
         found.append(f"{seen['searchFields']} search fields")
     if seen["errorBoxes"]:
         found.append(f"{seen['errorBoxes']} Sphinx error boxes")
+    return found
+
+
+def accessibility(tab, rules=None):
+    """What axe-core finds on the page as it is now: every WCAG 2.1 A and AA rule, or only ``rules``."""
+    if not tab.evaluate("() => typeof window.axe === 'object'"):
+        tab.add_script_tag(content=AXE)
+    only = {"type": "rule", "values": rules} if rules else {"type": "tag", "values": WCAG_AA}
+    result = tab.evaluate("(only) => axe.run(document, {runOnly: only, resultTypes: ['violations']})", only)
+    return [f"{v['id']} ({v['impact']}, {len(v['nodes'])} elements: "
+            + "; ".join(" ".join(n["target"]) for n in v["nodes"][:3]) + f"): {v['help']}"
+            for v in result["violations"]]
+
+
+#: Finishes the transitions that a change of focus or of colours started.
+SETTLE = """() => {
+  for (const a of document.getAnimations()) if (Number.isFinite(a.effect?.getComputedTiming().endTime)) a.finish();
+}"""
+
+#: What the theme's colour-mode switch does to the page (setTheme in pydata-sphinx-theme.js).
+DARK = """() => {
+  document.documentElement.dataset.mode = "dark";
+  document.documentElement.dataset.theme = "dark";
+  document.querySelectorAll(".dropdown-menu").forEach((el) => el.classList.add("dropdown-menu-dark"));
+}"""
+
+
+def changed_pixels(before, after):
+    """How many pixels of two screenshots of one region differ clearly (not by anti-aliasing)."""
+    a, b = (Image.open(io.BytesIO(shot)).convert("RGB") for shot in (before, after))
+    return ImageChops.difference(a, b).convert("L").point(lambda v: 255 if v > 40 else 0).histogram()[255]
+
+
+#: The first element that Tab could focus after the one last focused (window.hornFocused), if any.
+LATER = """() => {
+  const last = window.hornFocused.at(-1);
+  const next = [...document.querySelectorAll("a[href], button, input, select, textarea, summary, [tabindex]")].find((e) =>
+    e.tabIndex >= 0 && !e.disabled && last.compareDocumentPosition(e) & Node.DOCUMENT_POSITION_FOLLOWING
+    && !last.contains(e) && e.checkVisibility({ checkOpacity: true, checkVisibilityCSS: true }));
+  return next ? `<${next.tagName.toLowerCase()}> "${next.textContent.trim().slice(0, 50)}"` : null;
+}"""
+
+
+#: How many pixels change when an element of each kind takes the focus, measured once per worker:
+#: the same kind of element, styled the same, in the same kind of box, shows the same indicator.
+_INDICATORS = {}
+
+
+def keyboard(tab, width):
+    """Reads the page with the keyboard alone: Tab to the skip link, Enter, then TABS Tabs, and Shift+Tab."""
+    found = []
+
+    def indicator(seen, leave=None):
+        """Pixels that change around the focused element when it loses the focus: to ``leave``, or
+        for a moment, after which it has the focus again, so that the next key is pressed on it."""
+        key = (width, seen["kind"])
+        if key not in _INDICATORS:
+            focused = tab.screenshot(clip=seen["clip"])
+            if leave:
+                leave()
+            else:
+                tab.evaluate("() => document.activeElement.blur()")
+            tab.evaluate(SETTLE)
+            _INDICATORS[key] = changed_pixels(focused, tab.screenshot(clip=seen["clip"]))
+            if not leave:
+                tab.evaluate("() => window.hornFocused.at(-1).focus({ preventScroll: true })")
+        elif leave:
+            leave()
+        if _INDICATORS[key] < FOCUS_PIXELS:
+            found.append(f"keyboard: {seen['name']} shows no focus indicator "
+                         f"({_INDICATORS[key]} pixels change around it)")
+
+    tab.keyboard.press("Tab")
+    seen = tab.evaluate(FOCUS)
+    if not seen or not seen["skipLink"] or not seen["onScreen"]:
+        found.append(f"keyboard: the first Tab focuses {seen and seen['name']}, not a skip link on screen")
+        return found
+    indicator(seen, lambda: tab.keyboard.press("Enter"))       # to the main content
+    for press in range(1, TABS + 1):
+        tab.keyboard.press("Tab")
+        seen = tab.evaluate(FOCUS)
+        where = f"keyboard: Tab {press} after the skip link"
+        if seen is None:          # past the page's last element, or lost
+            after = tab.evaluate(LATER)
+            if after:
+                found.append(f"{where} focuses no element, though {after} follows")
+            break
+        if press == 1 and not seen["inMain"]:
+            found.append(f"{where} focuses {seen['name']}, outside the main content")
+        if seen["order"] != "after":
+            found.append(f"{where} focuses {seen['name']}, "
+                         + ("the element it was on (a trap)" if seen["order"] == "same" else "before the one it left"))
+            break
+        if not seen["visible"] or not seen["onScreen"]:
+            found.append(f"{where} focuses {seen['name']}, which is not on the screen")
+            continue
+        indicator(seen)
+    else:
+        tab.keyboard.press("Shift+Tab")
+        if not tab.evaluate("() => document.activeElement === window.hornFocused.at(-2)"):
+            found.append("keyboard: Shift+Tab does not go back to the element before")
     return found
 
 
@@ -177,9 +315,16 @@ def test_page_as_a_reader_sees_it(edition, page, width, browser, servers):
         shot = SHOTS / edition / f"{Path(page).stem}-{WIDTHS[width]}.png"
         shot.parent.mkdir(parents=True, exist_ok=True)
         tab.screenshot(path=str(shot), full_page=True)
+        found = problems(seen, (EDITIONS[edition] / page).read_text(encoding="utf-8"))
+        found += [f"axe-core: {v}" for v in accessibility(tab)]
+        found += keyboard(tab, WIDTHS[width])
+        if width == "desktop":
+            tab.evaluate("() => { document.activeElement?.blur(); window.scrollTo(0, 0); }")
+            tab.evaluate(DARK)
+            tab.evaluate(SETTLE)
+            found += [f"axe-core, dark mode: {v}" for v in accessibility(tab, COLOUR_RULES)]
     finally:
         context.close()
-    found = problems(seen, (EDITIONS[edition] / page).read_text(encoding="utf-8"))
     assert not found, f"{edition}/{page} at {WIDTHS[width]} px:\n  " + "\n  ".join(found)
 
 
