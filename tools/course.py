@@ -262,12 +262,13 @@ def assignment(nb, stem, title, numbers=None, wheel=None):
                                                metadata=_nbgrader(f"{stem}-install")))
     for label, statement, solution, check, prose in exercises(nb, with_prose=True):
         properties, _ = split_check(check)
-        needed = names_read(check, provided)
+        needed = names_read(check, provided)                              # no set-up defines them
+        listed = names_read(check, provided - _defined(solution))        # the set-up's too, if redefined
         number = f" {numbers[label]}" if numbers else ""
         cells.append(nbformat.v4.new_markdown_cell(f"## Exercise{number} (`{label}`)\n\n{_plain(statement)}",
                                                    metadata=_nbgrader(f"{label}-statement")))
         cells.append(nbformat.v4.new_code_cell(FRESH + setup, metadata=_nbgrader(f"{label}-setup")))
-        header = f"# Your answer defines: {', '.join(needed)}\n" if needed else ""
+        header = f"# Your answer defines: {', '.join(listed)}\n" if listed else ""
         cells.append(nbformat.v4.new_code_cell(header + solution,
                                                metadata=_nbgrader(f"{label}-answer", solution=True, locked=False)))
         if WRITTEN.search(statement):

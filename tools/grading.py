@@ -52,5 +52,7 @@ def failure(label, namespace):
     except AssertionError as error:
         return str(error) or f"{label}: a graded check fails"
     except Exception as error:          # the student's code failed inside the check: say how, not where
-        return f"{label}: checking your answer raised {type(error).__name__}: {error}"
+        said = str(error).splitlines()[0][:200] if str(error) else ""
+        return (f"{label}: your answer could not be checked ({type(error).__name__}: {said}); define each "
+                "name listed at the top of the answer cell, in the form the exercise asks for")
     return None

@@ -148,10 +148,10 @@ ANSWERS = {
         "alternative": "b, q, R, B, E = hs.general_essential()\nadj = hs.reduced(hs.cofactors(E).T)",
     },
     "ex-or-scale": {
-        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
-                 "R_big = horn.rotation_from_essential(1e200 * E, -1e200 * b)",
-        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\n"
-                       "R_big = horn.decompose(1e200 * E).R[np.argmin([np.abs(Rk - R).max() for Rk in horn.decompose(E).R])]",
+        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\nE_big, b_big = 1e200 * E, -1e200 * b\n"
+                 "R_big = horn.rotation_from_essential(E_big, b_big)",
+        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\nE_big, b_big = E * 1e200, b * 1e200\n"
+                       "R_big = horn.decompose(E_big).R[np.argmin([np.abs(Rk - R).max() for Rk in horn.decompose(E).R])]",
     },
     # 09 solutions
     "ex-sol-axis": {
@@ -252,7 +252,7 @@ ANSWERS = {
                  "l_, r_ = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\nfit = horn.relative_orientation(l_, r_)\n"
                  "b_fit = fit.b\nt_ = horn.coplanarity_terms(l_, r_, fit.b, fit.R)[0]\n"
                  "cost_plus = cost_minus = float(np.sum(t_**2))\nb_other = fit.b",
-        "alternative": "s_ = horn.synthetic_scene(np.random.default_rng(30), 40)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
+        "alternative": "s_ = horn.synthetic_scene(np.random.default_rng(30), 50)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
                        "l_, r_ = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\n"
                        "fit = horn.relative_orientation(l_, r_, weights='none')\nb_fit = fit.b\n"
                        "cost_plus = float(np.sum(fit.residuals**2))\n"
@@ -331,5 +331,7 @@ MORE = {
                               "rms_measured = float(np.sqrt(np.mean(fit.residuals**2)))"),
                        (False, "rms_predicted = 1e-3\nrms_measured = 0.9e-3")],
     # the value typed in
-    "ex-ls-tangent": [(False, "excess = sp.Integer(0)")],
+    "ex-ls-tangent": [(False, "b_unit, u1, u2 = (hs.general_pose()[2][:, k] for k in range(3))\n"
+                              "d1, d2 = sp.symbols('delta_1 delta_2', real=True)\nstep = d1 * u1 + d2 * u2\n"
+                              "excess = sp.Integer(0)")],
 }

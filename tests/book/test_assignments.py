@@ -296,7 +296,7 @@ def test_feedback_says_what_is_wrong_and_shows_no_hidden_test(graded):
         messages = [n.msg.value for n in _asserts(check)] + [f"define {n} in the answer cell above"
                                                              for n in course.names_read(check)]
         said = errors[0]["evalue"] if errors else ""
-        assert said in messages or said.startswith(f"{label}: checking your answer raised"), \
+        assert said in messages or said.startswith(f"{label}: your answer could not be checked"), \
             f"{label}: the wrong answer's feedback says {said!r}, not one of the check's messages"
         assert f"{errors[0]['ename']}: {said}" in text, f"{label}: the message is not in the feedback"
 
