@@ -41,8 +41,8 @@ IMPORTS = ("numpy", "sympy", "matplotlib", "cv2")
 pytestmark = pytest.mark.xdist_group("release-anywhere")
 
 #: nbgrader's stub for a solution region, at the region's indentation, and the region in the source.
-STUB = re.compile(r"^([ \t]*)# YOUR CODE HERE\n\1raise NotImplementedError\(\)[ \t]*$", re.M)
-REGION = re.compile(r"^[ \t]*### BEGIN SOLUTION[ \t]*\n(.*?)^[ \t]*### END SOLUTION[ \t]*$", re.M | re.S)
+_STUB = re.compile(r"^([ \t]*)# YOUR CODE HERE\n\1raise NotImplementedError\(\)[ \t]*$", re.M)
+_REGION = re.compile(r"^[ \t]*### BEGIN SOLUTION[ \t]*\n(.*?)^[ \t]*### END SOLUTION[ \t]*$", re.M | re.S)
 
 
 def pinned(name):
@@ -131,7 +131,7 @@ def released(tmp_path_factory):
 def answered(release, source):
     """The released notebook with each solution region of its answer cells (nbgrader's stub there)
     filled in with the source notebook's reference solution."""
-    solutions = {c.metadata["nbgrader"]["grade_id"]: REGION.findall(c.source) for c in source.cells
+    solutions = {c.metadata["nbgrader"]["grade_id"]: _REGION.findall(c.source) for c in source.cells
                  if c.cell_type == "code" and c.metadata.get("nbgrader", {}).get("grade_id", "").endswith("-answer")}
     nb = nbformat.from_dict(release)
     for cell in nb.cells:
@@ -139,9 +139,9 @@ def answered(release, source):
         if cell.cell_type != "code" or not grade_id.endswith("-answer"):
             continue
         regions = solutions[grade_id]
-        assert len(STUB.findall(cell.source)) == len(regions) >= 1, f"{grade_id}: stubs and solutions do not pair"
+        assert len(_STUB.findall(cell.source)) == len(regions) >= 1, f"{grade_id}: stubs and solutions do not pair"
         parts = iter(regions)
-        cell.source = STUB.sub(lambda m: next(parts).rstrip("\n"), cell.source)
+        cell.source = _STUB.sub(lambda m: next(parts).rstrip("\n"), cell.source)
         assert "NotImplementedError" not in cell.source, grade_id
     return nb
 
