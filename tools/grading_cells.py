@@ -4,17 +4,17 @@
 only change is the hidden tests that the release removed gets them back without a warning.  Any other
 change to a locked cell is still reported ("checksum has changed"), so a real tampering warning shows.
 """
-import re
-
+import nbformat
 from nbgrader.api import MissingEntry
+from nbgrader.preprocessors import ClearHiddenTests
 from nbgrader.preprocessors import OverwriteCells as _OverwriteCells
-
-HIDDEN = re.compile(r"^[^\n]*### BEGIN HIDDEN TESTS.*?### END HIDDEN TESTS[^\n]*(\n|$)", re.S | re.M)
 
 
 def without_hidden_tests(source):
-    """A test cell's source as nbgrader's release leaves it: the hidden tests removed."""
-    return HIDDEN.sub("", source)
+    """A test cell's source as nbgrader's release leaves it: nbgrader's own ClearHiddenTests applied."""
+    cell = nbformat.v4.new_code_cell(source)
+    ClearHiddenTests()._remove_hidden_test_region(cell)
+    return cell.source
 
 
 class OverwriteCells(_OverwriteCells):

@@ -359,24 +359,21 @@ def test_a_copied_course_directory_is_its_own_course(tmp_path):
     assert "term-1" not in (tmp_path / "term-2" / "nbgrader_config.py").read_text()
 
 
-def test_the_half_angle_form_decides_trigonometric_answers_exactly():
+def test_the_half_angle_form_decides_trigonometric_answers_exactly(monkeypatch):
     """A rotation written with sp.cos and sp.sin passes a right check and fails a wrong one."""
     import sympy as sp
+    from horn import symbolic as hs
     th = sp.Symbol("theta", real=True)
     U = sp.Matrix([[sp.cos(th), -sp.sin(th), 0], [sp.sin(th), sp.cos(th), 0], [0, 0, 1]])
-    checks = {"right": "assert hs.is_zero(U * U.T - sp.eye(3)), 'not orthogonal'",
-              "wrong": "assert hs.is_zero(U * U - sp.eye(3)), 'U squared is not I'"}
-    saved = grading._checks
-    grading._checks = lambda: checks
-    try:
-        namespace = {"U": U, "sp": sp, "hs": __import__("horn.symbolic", fromlist=["symbolic"])}
-        assert grading.failure("right", namespace) is None
-        assert grading.failure("wrong", namespace) == "U squared is not I"
-    finally:
-        grading._checks = saved
+    monkeypatch.setattr(grading, "_checks", lambda: {
+        "right": "assert hs.is_zero(U * U.T - sp.eye(3)), 'not orthogonal'",
+        "wrong": "assert hs.is_zero(U * U - sp.eye(3)), 'U squared is not I'"})
+    namespace = {"U": U, "sp": sp, "hs": hs}
+    assert grading.failure("right", namespace) is None
+    assert grading.failure("wrong", namespace) == "U squared is not I"
 
 
-def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand():
+def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand(monkeypatch):
     """The tolerance of the exercise's measurement follows its statistics: the book's method, on
     1,000 scenes made as the exercise makes them, with the plain and the corrected prediction."""
     import horn
@@ -391,16 +388,12 @@ def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand
         l.append(horn.rays_from_pixels(horn.pixels_from_rays(scene.l, K) + rng.normal(0.0, 1.0, (100, 2)), K))
         r.append(horn.rays_from_pixels(horn.pixels_from_rays(scene.r, K) + rng.normal(0.0, 1.0, (100, 2)), K))
     residuals = horn.relative_orientation(np.stack(l), np.stack(r)).residuals
-    saved = grading._checks
-    grading._checks = lambda: {"ex-ls-residual": values}
-    try:
-        for predicted in (1e-3, np.sqrt(0.95) * 1e-3):
-            failed = sum(grading.failure("ex-ls-residual", {
-                "np": np, "rms_predicted": predicted, "fit": SimpleNamespace(residuals=res),
-                "rms_measured": float(np.sqrt(np.mean(res**2)))}) is not None for res in residuals)
-            assert failed <= 1, f"{failed} of 1000 correct measurements fail"
-    finally:
-        grading._checks = saved
+    monkeypatch.setattr(grading, "_checks", lambda: {"ex-ls-residual": values})
+    for predicted in (1e-3, np.sqrt(0.95) * 1e-3):
+        failed = sum(grading.failure("ex-ls-residual", {
+            "np": np, "rms_predicted": predicted, "fit": SimpleNamespace(residuals=res),
+            "rms_measured": float(np.sqrt(np.mean(res**2)))}) is not None for res in residuals)
+        assert failed <= 1, f"{failed} of 1000 correct measurements fail"
 
 
 def test_course_edition_keeps_no_solution(tmp_path):
