@@ -32,7 +32,7 @@ from .baseline_columns import baseline_from_columns, column_crosses
 from .degenerate_configurations import critical_surface_points, eight_point_rank, eight_point_system, parallax
 from .coplanarity import coplanarity_residual, essential, skew, unskew
 from .essential_matrix import Residual, det, essential_residual, is_essential
-from .how_many_solutions import Depths, count_positive, depths, is_positive, positive_solution
+from .how_many_solutions import Depths, count_positive, depths, in_front, is_positive, positive_solution
 from .noisy_essential import eight_point, nearest_essential, nearest_rotation, relative_pose
 from .least_squares import Orientation, coplanarity_terms, horn_weights, relative_orientation, variance_terms
 from .notation import from_opencv, swap_cameras, to_opencv
@@ -51,7 +51,7 @@ __all__ = [
     "baseline_from_essential", "baseline_outer", "baseline_from_columns", "column_crosses",
     "cofactors", "rotation_from_essential",
     "decompose", "four_solutions", "flip", "rodrigues", "Solutions", "MaskedSolutions",
-    "depths", "is_positive", "count_positive", "positive_solution", "Depths",
+    "depths", "in_front", "is_positive", "count_positive", "positive_solution", "Depths",
     "svd_decompose", "eight_point", "nearest_essential", "nearest_rotation", "relative_pose",
     "relative_orientation", "horn_weights", "coplanarity_terms", "variance_terms", "Orientation",
     "eight_point_system", "eight_point_rank", "parallax", "critical_surface_points",

@@ -172,6 +172,13 @@ def scaled(a, axes):
     return np.ldexp(a, -e), e
 
 
+def unit(a):
+    """Non-zero finite (..., 3) vectors scaled to unit length: first by a power of two, so that the
+    squared length neither overflows nor underflows, then divided by that length."""
+    a, _ = scaled(a, (-1,))
+    return a / np.sqrt(ew.dot(a, a))[..., None]
+
+
 def unscaled(a, e, name, axes):
     """``a * 2**e``; raises where the result is too large for float64 (``axes``: those of one member)."""
     with np.errstate(over="ignore"):

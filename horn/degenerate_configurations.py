@@ -38,9 +38,7 @@ def eight_point_system(l, r):
     l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
     if l.shape != r.shape:
         raise ValueError(f"l and r must both have shape (..., n, 3), got {l.shape} and {r.shape}")
-    l, r = v.scaled(l, (-1,))[0], v.scaled(r, (-1,))[0]
-    l = l / np.sqrt(ew.dot(l, l))[..., None]
-    r = r / np.sqrt(ew.dot(r, r))[..., None]
+    l, r = v.unit(l), v.unit(r)
     return (l[..., :, :, None] * r[..., :, None, :]).reshape(l.shape[:-1] + (9,))
 
 

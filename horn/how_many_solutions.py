@@ -89,6 +89,37 @@ def depths(l, r, b, R):
     return Depths(alpha, beta)
 
 
+def in_front(l, r, b, R):
+    """Which ray pairs a pose puts in front of both cameras (``alpha > 0`` and ``beta`` > 0, eq 1).
+
+    Parameters
+    ----------
+    l, r : array_like, shape (..., 3)
+        Rays: left in left coordinates, right in right ones.
+    b : array_like, shape (..., 3)
+    R : array_like, shape (..., 3, 3)
+        All leading dimensions broadcast: ``n`` rays ``(n, 3)`` go with one pose.
+
+    Returns
+    -------
+    front : bool or ndarray of bool, shape (...)
+        A pair with zero parallax (a point on the baseline, or rays parallel under ``R``) counts
+        as not in front.
+
+    Examples
+    --------
+    >>> scene = synthetic_scene(np.random.default_rng(0), 4)
+    >>> in_front(scene.l, scene.r, scene.b, scene.R)
+    array([ True,  True,  True,  True])
+    >>> in_front(scene.l, scene.r, -scene.b, scene.R)
+    array([False, False, False, False])
+    """
+    l = v.vectors(l, "l", nonzero="a zero ray has no direction")
+    r = v.vectors(r, "r", nonzero="a zero ray has no direction")
+    b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    return _in_front(l, r, b, R)
+
+
 def is_positive(l, r, b, R):
     """Whether every ray pair lies in front of both cameras (all ``alpha``, ``beta`` > 0).
 

@@ -14,8 +14,10 @@ import numpy as np
 
 from . import _elementwise as ew
 from . import _validate as v
-from .noisy_essential import relative_pose
+from .how_many_solutions import count_positive, in_front
+from .noisy_essential import eight_point, nearest_essential
 from .scene import rotation_from_quaternion
+from .solutions import four_solutions
 
 #: The values of the ``weights`` argument.
 WEIGHTS = ("horn", "none")
@@ -36,12 +38,21 @@ class Orientation(NamedTuple):
     residuals: np.ndarray
     """The weighted residuals ``sqrt(w_k) t_k``, (..., n), whose squares sum to the cost."""
     iterations: np.ndarray
-    """Levenberg-Marquardt iterations each member took, (...)."""
+    """Levenberg-Marquardt iterations (Jacobians evaluated) of the fit kept, (...)."""
+    start: np.ndarray
+    """Which of the four solutions of the eight-point estimate (in the order of :func:`horn.four_solutions`)
+    the fit kept started from, (...); -1 for a start given as ``b0``, ``R0``."""
+    in_front: np.ndarray
+    """How many ray pairs the fitted pose puts in front of both cameras (:func:`horn.in_front`), (...)."""
 
 
-def _unit(x):
-    x, _ = v.scaled(x, (-1,))
-    return x / np.sqrt(ew.dot(x, x))[..., None]
+def _coplanarity(l, r, b, R):
+    """``t``, ``c = r' x l``, ``d = r' x (l x b)`` and ``r' = R r`` for validated arrays, broadcast together."""
+    b = b[..., None, :]
+    rp = ew.matvec(R[..., None, :, :], r)
+    t, c, d = ew.dot(l, ew.cross(b, rp)), ew.cross(rp, l), ew.cross(rp, ew.cross(l, b))
+    shape = np.broadcast_shapes(t.shape + (3,), c.shape, d.shape)
+    return t, np.broadcast_to(c, shape), d, rp
 
 
 def coplanarity_terms(l, r, b, R):
@@ -56,6 +67,7 @@ def coplanarity_terms(l, r, b, R):
         Rays (used as given; :func:`relative_orientation` passes unit rays).
     b : array_like, shape (..., 3)
     R : array_like, shape (..., 3, 3)
+        The stack shapes of the rays and of the pose broadcast.
 
     Returns
     -------
@@ -63,7 +75,7 @@ def coplanarity_terms(l, r, b, R):
     c : ndarray, shape (..., n, 3)
         ``dt/db = r' x l``.
     d : ndarray, shape (..., n, 3)
-        ``dt/domega = r' x (l x b)``.
+        ``dt/domega = r' x (l x b)``.  All three have the broadcast stack shape.
 
     Examples
     --------
@@ -74,9 +86,7 @@ def coplanarity_terms(l, r, b, R):
     """
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
-    b = b[..., None, :]
-    rp = ew.matvec(R[..., None, :, :], r)
-    return ew.dot(l, ew.cross(b, rp)), ew.cross(rp, l), ew.cross(rp, ew.cross(l, b))
+    return _coplanarity(l, r, b, R)[:3]
 
 
 def horn_weights(l, r, b, R):
@@ -127,14 +137,14 @@ def _tangent(b):
     k = np.argmin(np.abs(b), axis=-1)
     axis = np.zeros_like(b)
     np.put_along_axis(axis, k[..., None], 1.0, axis=-1)
-    u1 = _unit(ew.cross(b, axis))
+    u1 = v.unit(ew.cross(b, axis))
     return u1, ew.cross(b, u1)
 
 
 def _step(b, R, delta):
     """The pose after a step ``delta = (db1, db2, omega)``: both constraints hold exactly."""
     u1, u2 = _tangent(b)
-    b_new = _unit(b + delta[..., 0, None] * u1 + delta[..., 1, None] * u2)
+    b_new = v.unit(b + delta[..., 0, None] * u1 + delta[..., 1, None] * u2)
     q = np.concatenate([np.ones(delta.shape[:-1] + (1,)), 0.5 * delta[..., 2:]], axis=-1)
     return b_new, ew.matmul(rotation_from_quaternion(q), R)
 
@@ -166,10 +176,14 @@ def variance_terms(l, r, b, R):
     >>> D, gb + 0.0          # lengthening b along itself raises D = 2 |b|^2 at the rate 4
     (array([2.]), array([[4., 0., 0.]]))
     """
-    t, c, d = coplanarity_terms(l, r, b, R)
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
-    b, R = v.vectors(b, "b")[..., None, :], v.matrices(R, "R")
-    rp = ew.matvec(R[..., None, :, :], r)
+    b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    t, c, d, rp = _coplanarity(l, r, b, R)
+    return _variance(l, rp, b[..., None, :], t, c, d)
+
+
+def _variance(l, rp, b, t, c, d):
+    """``D``, ``gb`` and ``gw`` of :func:`variance_terms` from the terms of :func:`_coplanarity`."""
     bxr, bxl = ew.cross(b, rp), ew.cross(b, l)
     D = ew.dot(bxr, bxr) + ew.dot(bxl, bxl) - 2 * t * t
     gb = 2 * (ew.cross(rp, bxr) + ew.cross(l, bxl)) - 4 * t[..., None] * c
@@ -177,19 +191,20 @@ def variance_terms(l, r, b, R):
     return D, gb, gw
 
 
-def _residuals(l, r, b, R, weights, jacobian=True):
+def _terms(l, r, b, R, weights, jacobian=True):
     """The residuals ``t / sqrt(D)`` (or ``t``) and their Jacobian in ``(db1, db2, omega)``, for (m, n, 3) rays.
 
+    ``t`` and its derivatives are computed once, and ``D`` and its derivatives from them.
     Returns ``(rho, J, ok)``: ``ok`` is False for a member with a pair whose ``D`` is not above
     ``ALONG_BASELINE``, whose residuals are then not used.
     """
-    t, c, d = coplanarity_terms(l, r, b, R)
+    t, c, d, rp = _coplanarity(l, r, b, R)
     u1, u2 = _tangent(b)
     tangent = lambda g: np.concatenate([ew.dot(g, u1[..., None, :])[..., None], ew.dot(g, u2[..., None, :])[..., None]], -1)
     J = np.concatenate([tangent(c), d], axis=-1) if jacobian else None
     if weights == "none":
         return t, J, np.ones(t.shape[:-1], dtype=bool)
-    D, gb, gw = variance_terms(l, r, b, R)
+    D, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
     ok = (D > ALONG_BASELINE).all(axis=-1)
     D = np.where(D > ALONG_BASELINE, D, 1.0)
     rho = t / np.sqrt(D)
@@ -199,42 +214,167 @@ def _residuals(l, r, b, R, weights, jacobian=True):
     return rho, J, ok
 
 
-def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, xtol=1e-12):
+#: Why a fit of one start failed, by the status code :func:`_fit` gives it (0 is success).
+_FAILURES = {
+    1: "a ray pair lies along the baseline{at}: " + NO_WEIGHT,
+    2: "the ray pairs do not fix the orientation{at}: some change of the pose leaves every residual "
+       "unchanged to first order",
+    3: "no step lowers the cost{at}: the ray pairs may not fix the orientation",
+    4: "relative_orientation did not converge in {max_iter} iterations{at}",
+}
+
+
+def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
+    """Levenberg-Marquardt from each start, on flat (m, n, 3) rays and (m, 3), (m, 3, 3) starts.
+
+    The damping ``lam`` multiplies the diagonal of ``J^T J`` (Marquardt's scaling).  After a step
+    that lowers the cost it shrinks by the factor ``max(1/3, 1 - (2 q - 1)^3)``, ``q`` the ratio of
+    the actual to the predicted decrease, and after one that does not it grows by ``nu``, which
+    doubles at each refusal in a row (Nielsen's schedule: it neither crawls nor oscillates).  A
+    member has converged when the cosine between the residuals and every column of ``J`` is at
+    most ``gtol`` (the gradient test of MINPACK), when a step lowers the cost by a relative
+    amount of at most ``ftol`` and predicted no more, or when a step is at most ``xtol``.
+
+    Returns ``(b, R, iterations, status)``, status 0 for a fit that converged, else a key of
+    :data:`_FAILURES`.  Iterations count the Jacobians evaluated.
+    """
+    b, R = b.copy(), R.copy()
+    m = b.shape[0]
+    lam, nu = np.full(m, 1e-3), np.full(m, 2.0)
+    iterations = np.zeros(m, dtype=int)
+    status = np.full(m, 4)
+    active = np.ones(m, dtype=bool)
+    fresh = np.ones(m, dtype=bool)           # the Jacobian at the current pose is still to be computed
+    rho = np.zeros((m, l.shape[-2]))
+    J = np.zeros((m, l.shape[-2], 5))
+    while active.any():
+        a = np.flatnonzero(active & fresh)
+        if a.size:
+            rho_a, J_a, ok = _terms(l[a], r[a], b[a], R[a], weights)
+            rho[a], J[a] = rho_a, J_a
+            status[a[~ok]] = 1
+            iterations[a] += 1
+            active[a[~ok]] = False
+            over = a[iterations[a] > max_iter]
+            active[over] = False
+            fresh[a] = False
+        a = np.flatnonzero(active)
+        if not a.size:
+            break
+        Ja, rh = J[a], rho[a]
+        H = np.matmul(np.swapaxes(Ja, -1, -2), Ja)
+        g = np.matmul(np.swapaxes(Ja, -1, -2), rh[..., None])[..., 0]
+        diag = np.diagonal(H, axis1=-2, axis2=-1)
+        cost = np.sum(rh * rh, axis=-1)
+        flat = ~(diag.min(axis=-1) > 0)
+        scale = 1 / np.sqrt(np.where(flat[..., None], 1.0, diag))
+        flat |= ~(np.linalg.eigvalsh(scale[..., :, None] * H * scale[..., None, :])[..., 0] > 1e-10)
+        cosine = np.abs(g * scale).max(axis=-1) / np.sqrt(np.where(cost > 0, cost, 1.0))
+        done = ~flat & ((cost == 0) | (cosine <= gtol))
+        status[a[flat]], status[a[done]] = 2, 0
+        active[a[flat | done]] = False
+        keep = ~(flat | done)
+        a, H, g, diag, cost = a[keep], H[keep], g[keep], diag[keep], cost[keep]
+        if not a.size:
+            continue
+        A = H + lam[a, None, None] * (diag[..., :, None] * np.eye(5))
+        delta = -np.linalg.solve(A, g[..., None])[..., 0]
+        predicted = -(2 * np.sum(g * delta, axis=-1) + np.sum(delta * np.matmul(H, delta[..., None])[..., 0], axis=-1))
+        bn, Rn = _step(b[a], R[a], delta)
+        rho_n, _, ok_n = _terms(l[a], r[a], bn, Rn, weights, jacobian=False)
+        actual = cost - np.where(ok_n, np.sum(rho_n * rho_n, axis=-1), np.inf)
+        q = actual / np.where(predicted > 0, predicted, np.inf)
+        lower = ok_n & (actual >= 0)
+        settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (np.abs(delta).max(axis=-1) <= xtol)
+        take = lower & ((q > 1e-4) | settled)
+        b[a[take]], R[a[take]] = bn[take], Rn[take]
+        fresh[a[take]] = True
+        lam[a[take]] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
+        nu[a[take]] = 2.0
+        lam[a[~take]] *= nu[a[~take]]
+        nu[a[~take]] *= 2.0
+        status[a[settled]] = 0
+        active[a[settled]] = False
+        stuck = ~take & ~settled & (lam[a] > 1e16)
+        status[a[stuck]] = 3
+        active[a[stuck]] = False
+    return b, R, iterations, status
+
+
+def _most_in_front(l, r, b, R):
+    """Of the four poses with the same cost, ``(b, R)``, ``(-b, R)``, ``(b, F R)`` and ``(-b, F R)`` with
+    ``F = 2 b b^T - I`` (eq 28's twist: ``B F = -B``, so ``t`` only changes sign and ``D`` not at
+    all), the one that puts the most ray pairs in front of both cameras; ties go to the first."""
+    FR = 2 * ew.outer(b, ew.matvec(ew.transpose(R), b)) - R
+    bs = np.stack([b, -b, b, -b], axis=1)
+    Rs = np.stack([R, R, FR, FR], axis=1)
+    k = np.argmax(in_front(l[:, None], r[:, None], bs[:, :, None, :], Rs[:, :, None, :, :]).sum(axis=-1), axis=-1)
+    return np.take_along_axis(bs, k[:, None, None], 1)[:, 0], np.take_along_axis(Rs, k[:, None, None, None], 1)[:, 0]
+
+
+def _starts(l, r):
+    """The starts from the closed form: of the four solutions of the projected eight-point estimate,
+    each that puts the most ray pairs in front (more than one when they tie).  Returns the starts
+    ``b`` (..., 4, 3), ``R`` (..., 4, 3, 3) and the mask (..., 4) of the ones to fit."""
+    E = nearest_essential(eight_point(l, r))
+    sol = four_solutions(E)
+    counts = count_positive(E, l, r)
+    best = counts.max(axis=-1, keepdims=True)
+    v.require(best[..., 0] == 0, "no solution of the eight-point estimate puts any ray pair in front of both "
+                                 "cameras{at}; give a start b0, R0")
+    return sol.b, sol.R, counts == best
+
+
+def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, ftol=1e-10, gtol=1e-10, xtol=1e-10):
     """The least-squares baseline and rotation from ray pairs (Horn's *Relative orientation*).
 
     Minimises ``sum_k w_k t_k^2`` with ``t_k = l_k . (b x R r_k)`` (eqs 2-5) over unit ``b`` and
-    rotations ``R``, for unit rays.  The start is the closed-form pipeline of
-    :func:`horn.relative_pose` (eight-point, nearest essential matrix, eqs 13 and 24, the positive
-    solution) unless ``b0`` and ``R0`` are given.  The weights ``w_k = 1 / D_k`` depend on the
-    pose, and they are differentiated with it: the cost minimised is exactly
-    ``sum_k t_k^2 / D_k``, the residuals being ``t_k / sqrt(D_k)``.  (Holding the weights at the
-    current pose for each step, as Horn's paper does, can circle without settling when the
-    baseline is poorly determined.)  Each Levenberg-Marquardt iteration solves for a step in the
-    two tangent directions of ``b`` and a small rotation ``omega``, and applies it so that
-    ``|b| = 1`` and ``R`` stays a rotation exactly (:func:`coplanarity_terms` and
-    :func:`variance_terms` give the derivatives).  It stops when a step moves the pose by less
-    than ``xtol``.
+    rotations ``R``, for unit rays.  The weights ``w_k = 1 / D_k`` depend on the pose, and they
+    are differentiated with it: the cost minimised is exactly ``sum_k t_k^2 / D_k``, the
+    residuals being ``t_k / sqrt(D_k)``.  (Holding the weights at the current pose for each
+    step, as Horn's paper does, can circle without settling when the baseline is poorly
+    determined.)  Each Levenberg-Marquardt iteration solves for a step in the two tangent
+    directions of ``b`` and a small rotation ``omega``, and applies it so that ``|b| = 1`` and
+    ``R`` stays a rotation exactly (:func:`coplanarity_terms` and :func:`variance_terms` give the
+    derivatives).
+
+    Without a start, the fit starts from the closed-form pipeline of :func:`horn.relative_pose`:
+    the eight-point estimate, projected onto the essential matrices, and of its four solutions
+    (eqs 13 and 24, :func:`horn.four_solutions`) the one that puts the most ray pairs in front of
+    both cameras.  When several tie for the most, as they can with few noisy pairs, the fit is
+    run from each.  The cost is the same at four poses, ``(+-b, R)`` and ``(+-b, F R)`` with
+    ``F = 2 b b^T - I`` (the twist of eq 28), so each fit ends at the one of the four that puts the
+    most pairs in front; the fit kept is the one with the most pairs in front, and of those the
+    lowest cost.  ``start`` and ``in_front`` in the result say which start it kept and how many
+    pairs it puts in front.  The minimum found is a local one: with few noisy pairs it can put
+    some points behind a camera, and a start from the truth can reach a lower cost.
 
     Parameters
     ----------
     l, r : array_like, shape (..., n, 3)
         ``n >= 5`` ray pairs (``n >= 8`` without a start): left in left coordinates, right in right ones.
     b0, R0 : array_like, optional
-        A start, shapes (..., 3) and (..., 3, 3); both or neither.  Its sign matters: the fit
-        keeps the points in front of the cameras they were in front of at the start.
+        A start, shapes (..., 3) and (..., 3, 3); both or neither.  The stack shapes of the rays
+        and of the start broadcast, so that several starts can be fitted to one set of rays.
+        The start's sign matters: a fit from a given start stays on its side of the four poses of
+        equal cost.
     weights : str
         ``"horn"`` (the default): :func:`horn_weights`, the inverse variances of the residuals
         for equal angular errors in the rays; ``"none"``: every residual alike.
     max_iter : int
-        Iterations allowed before a member that has not converged raises.
+        Iterations (Jacobians evaluated) allowed before a member that has not converged raises.
+    ftol : float
+        Converged when a step lowers the cost by at most this fraction of it, and predicted no more.
+    gtol : float
+        Converged when the cosine of the angle between the residual vector and every column of
+        the Jacobian is at most this: the cost is stationary to that precision.
     xtol : float
-        Convergence threshold on the step, in radians.
+        Converged when a step is at most this, in radians.
 
     Returns
     -------
     Orientation
-        ``(b, R, residuals, iterations)``: unit baseline, rotation, the weighted residuals
-        ``t_k / sqrt(D_k)`` (or ``t_k``) at the end, and the iterations each member took.
+        ``(b, R, residuals, iterations, start, in_front)``.
 
     Raises
     ------
@@ -250,71 +390,55 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, x
     >>> fit = relative_orientation(s.l, s.r)
     >>> bool(np.allclose(fit.b, s.b / np.linalg.norm(s.b)) and np.allclose(fit.R, s.R))
     True
-    >>> bool(np.abs(fit.residuals).max() < 1e-12)
-    True
+    >>> bool(np.abs(fit.residuals).max() < 1e-12), int(fit.in_front)
+    (True, 30)
     """
     l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
     if l.shape != r.shape:
         raise ValueError(f"l and r must both have shape (..., n, 3), got {l.shape} and {r.shape}")
-    if l.shape[-2] < 5:
-        raise ValueError(f"a relative orientation has 5 degrees of freedom and needs at least 5 ray pairs, got {l.shape[-2]}")
+    n = l.shape[-2]
+    if n < 5:
+        raise ValueError(f"a relative orientation has 5 degrees of freedom and needs at least 5 ray pairs, got {n}")
     weights = v.option(weights, "weights", WEIGHTS)
     max_iter = v.integer(max_iter, "max_iter", low=1)
-    xtol = v.real_number(xtol, "xtol", low=0.0, low_open=True)
+    ftol, gtol, xtol = (v.real_number(x, name, low=0.0, low_open=True)
+                        for x, name in ((ftol, "ftol"), (gtol, "gtol"), (xtol, "xtol")))
     if (b0 is None) != (R0 is None):
         raise ValueError("give both b0 and R0, or neither")
-    lead = l.shape[:-2]
-    l, r = _unit(l), _unit(r)
+    l, r = v.unit(l), v.unit(r)
     if b0 is None:
-        b, R = relative_pose(l, r)
+        lead = l.shape[:-2]
+        b, R, tried = _starts(l, r)
     else:
-        b = _unit(np.broadcast_to(v.vectors(b0, "b0", nonzero="a zero baseline has no direction"), lead + (3,)))
-        R = np.broadcast_to(v.rotations(R0, "R0"), lead + (3, 3))
-    l, r = l.reshape((-1,) + l.shape[-2:]), r.reshape((-1,) + r.shape[-2:])
-    b, R = b.reshape(-1, 3).copy(), R.reshape(-1, 3, 3).copy()
-    m = b.shape[0]
-    lam = np.full(m, 1e-3)
-    iterations = np.zeros(m, dtype=int)
-    active = np.ones(m, dtype=bool)
-    for _ in range(max_iter):
-        if not active.any():
-            break
-        a = np.flatnonzero(active)
-        rho, J, ok = _residuals(l[a], r[a], b[a], R[a], weights)
-        if not ok.all():
-            raise ValueError(f"a ray pair lies along the baseline{_member(a[~ok][0], lead)}: " + NO_WEIGHT)
-        H = np.matmul(np.swapaxes(J, -1, -2), J)
-        g = np.matmul(np.swapaxes(J, -1, -2), rho[..., None])[..., 0]
-        diag = np.diagonal(H, axis1=-2, axis2=-1)
-        flat = ~(diag.min(axis=-1) > 0)
-        scale = 1 / np.sqrt(np.where(flat[..., None], 1.0, diag))
-        flat |= ~(np.linalg.eigvalsh(scale[..., :, None] * H * scale[..., None, :])[..., 0] > 1e-10)
-        if flat.any():
-            raise ValueError(f"the ray pairs do not fix the orientation{_member(a[flat][0], lead)}: "
-                             "some change of the pose leaves every residual unchanged to first order")
-        cost = np.sum(rho * rho, axis=-1)
-        for _ in range(40):   # Levenberg-Marquardt: damp until the step lowers the cost
-            A = H + lam[a, None, None] * (diag[..., :, None] * np.eye(5))
-            delta = -np.linalg.solve(A, g[..., None])[..., 0]
-            bn, Rn = _step(b[a], R[a], delta)
-            rho_n, _, ok_n = _residuals(l[a], r[a], bn, Rn, weights, jacobian=False)
-            better = ok_n & (np.sum(rho_n * rho_n, axis=-1) <= cost)
-            small = np.abs(delta).max(axis=-1) <= xtol
-            take = better | small
-            b[a[take]], R[a[take]] = bn[take], Rn[take]
-            iterations[a[take]] += 1
-            lam[a[take & better]] = np.maximum(lam[a[take & better]] / 10, 1e-12)
-            active[a[small & take]] = False
-            lam[a[~take]] *= 10
-            if take.all():
-                break
-            keep = ~take
-            a, H, g, diag, cost = a[keep], H[keep], g[keep], diag[keep], cost[keep]
-        else:
-            raise ValueError(f"no step lowers the cost{_member(a[0], lead)}: the ray pairs may not fix the orientation")
-    if active.any():
-        raise ValueError(f"relative_orientation did not converge in {max_iter} iterations"
-                         f"{v.at(active.reshape(lead)) if lead else ''}")
-    rho = _residuals(l, r, b, R, weights, jacobian=False)[0]
-    shape = lead + l.shape[-2:-1]
-    return Orientation(b.reshape(lead + (3,)), R.reshape(lead + (3, 3)), rho.reshape(shape), iterations.reshape(lead))
+        b0 = v.unit(v.vectors(b0, "b0", nonzero="a zero baseline has no direction"))
+        R0 = v.rotations(R0, "R0")
+        try:
+            lead = np.broadcast_shapes(l.shape[:-2], b0.shape[:-1], R0.shape[:-2])
+        except ValueError:
+            raise ValueError(f"the stack shapes of the rays {l.shape[:-2]}, of b0 {b0.shape[:-1]} and of R0 "
+                             f"{R0.shape[:-2]} do not broadcast") from None
+        b, R = np.broadcast_to(b0, lead + (3,))[..., None, :], np.broadcast_to(R0, lead + (3, 3))[..., None, :, :]
+        tried = np.ones(lead + (1,), dtype=bool)
+    k = tried.shape[-1]
+    b, R, tried = (np.broadcast_to(x, lead + (k,) + x.shape[len(lead) + 1:]) for x in (b, R, tried))
+    l, r = (np.broadcast_to(x[..., None, :, :], lead + (k, n, 3)) for x in (l, r))
+    member, which = np.nonzero(tried.reshape(-1, k))
+    flat = lambda x: x.reshape((-1, k) + x.shape[len(lead) + 1:])[member, which]
+    bf, Rf, its, status = _fit(flat(l), flat(r), flat(b), flat(R), weights, max_iter, ftol, gtol, xtol)
+    lf, rf = flat(l), flat(r)
+    if b0 is None:
+        bf, Rf = _most_in_front(lf, rf, bf, Rf)
+    rho = _terms(lf, rf, bf, Rf, weights, jacobian=False)[0]
+    front = in_front(lf, rf, bf[:, None, :], Rf[:, None, :, :]).sum(axis=-1)
+    # Per member, the best fit: converged, the most pairs in front, then the lowest cost, then the first.
+    rank = np.lexsort((which, np.sum(rho * rho, axis=-1), -front, status != 0, member))
+    first = rank[np.r_[True, member[rank][1:] != member[rank][:-1]]]
+    failed = status[first] != 0
+    if failed.any():
+        code = int(status[first][failed][0])
+        bad = np.zeros(int(np.prod(lead)), dtype=bool)
+        bad[member[first][failed]] = True
+        raise ValueError(_FAILURES[code].format(at=v.at(bad.reshape(lead)), max_iter=max_iter))
+    pick = lambda x: x[first].reshape(lead + x.shape[1:])
+    start = np.where(b0 is None, which[first], -1).reshape(lead)
+    return Orientation(pick(bf), pick(Rf), pick(rho), pick(its), start, pick(front))

@@ -179,5 +179,4 @@ def relative_pose(l, r, strict=False):
     """
     E = nearest_essential(eight_point(l, r))
     b, R = positive_solution(E, l, r, strict=strict)
-    b, _ = v.scaled(b, (-1,))
-    return b / np.sqrt(ew.dot(b, b))[..., None], R
+    return v.unit(b), R

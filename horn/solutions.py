@@ -244,8 +244,7 @@ def rodrigues(axis, angle):
     """
     axis = v.vectors(axis, "axis", nonzero="a zero vector has no direction")
     t = v.real_array(angle, "angle")
-    a, _ = v.scaled(axis, (-1,))
-    w = a / np.sqrt(ew.dot(a, a))[..., None]
+    w = v.unit(axis)
     c = np.cos(t)[..., None, None]
     s = np.sin(t)[..., None, None]
     return c * np.eye(3) + s * ew.skew(w) + (1.0 - c) * ew.outer(w, w)

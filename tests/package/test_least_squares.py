@@ -188,3 +188,81 @@ def test_inputs_are_not_modified():
     l0, r0 = l.copy(), r.copy()
     horn.relative_orientation(l, r)
     assert (l == l0).all() and (r == r0).all()
+
+
+def _nudged(seed, n):
+    """The scene of seed ``seed`` with ``n`` points, its image-plane rays moved by 1e-3 (1 px at f = 1000)."""
+    s = horn.synthetic_scene(seed, n)
+    g = np.random.default_rng(seed)
+    l, r = s.l.copy(), s.r.copy()
+    l[:, :2] += 1e-3 * g.standard_normal((n, 2))
+    r[:, :2] += 1e-3 * g.standard_normal((n, 2))
+    return s, l, r
+
+
+def test_every_one_of_1000_noisy_scenes_of_8_to_50_pairs_gets_a_fit_without_a_start():
+    """Half of them eight-point scenes, where the start ties or the fit converges slowly."""
+    sizes = {}
+    for seed in range(1000):
+        sizes.setdefault(8 if seed < 500 else 9 + seed % 42, []).append(seed)
+    for n, seeds in sizes.items():
+        data = [_nudged(seed, n)[1:] for seed in seeds]
+        fit = horn.relative_orientation(np.stack([d[0] for d in data]), np.stack([d[1] for d in data]))
+        assert fit.b.shape == (len(seeds), 3) and (fit.in_front >= 1).all()
+        assert abs(np.linalg.norm(fit.b, axis=-1) - 1).max() < 1e-15
+
+
+def test_a_tied_start_is_fitted_from_each_candidate_and_the_result_says_which_it_kept():
+    """Seed 52: two of the four solutions of the eight-point estimate put 4 of 8 pairs in front."""
+    s, l, r = _nudged(52, 8)
+    E = horn.nearest_essential(horn.eight_point(l, r))
+    counts = horn.count_positive(E, l, r)
+    assert sorted(counts) == [0, 0, 4, 4]
+    with pytest.raises(ValueError, match="more than one solution"):
+        horn.relative_pose(l, r)
+    fit = horn.relative_orientation(l, r)
+    assert counts[fit.start] == 4 and fit.in_front == 8
+    truth = horn.relative_orientation(l, r, b0=s.b, R0=s.R)
+    assert truth.start == -1
+    assert np.abs(fit.R - truth.R).max() < 1e-8 and np.abs(fit.b - truth.b).max() < 1e-8
+
+
+def test_a_slowly_converging_scene_converges_to_scipys_minimum():
+    """Seed 327: 691 iterations under the old step test; scipy's Levenberg-Marquardt agrees on the minimum."""
+    s, l, r = _nudged(327, 8)
+    fit = horn.relative_orientation(l, r)
+    truth = horn.relative_orientation(l, r, b0=s.b, R0=s.R)
+    assert fit.iterations < 40 and truth.iterations < 40
+    lu, ru = _unit(l), _unit(r)
+
+    def residuals(x):
+        b = _unit(x[:3])
+        R = horn.rodrigues(x[3:], np.linalg.norm(x[3:])) @ fit.R if np.linalg.norm(x[3:]) > 0 else fit.R
+        return horn.coplanarity_terms(lu, ru, b, R)[0] * np.sqrt(horn.horn_weights(lu, ru, b, R))
+
+    res = least_squares(residuals, np.r_[fit.b, 1e-12, 0, 0], method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    assert np.isclose(np.sum(fit.residuals**2), 2 * res.cost, rtol=1e-9)
+    assert np.isclose(np.sum(truth.residuals**2), 2 * res.cost, rtol=1e-9)
+    assert np.abs(_unit(res.x[:3]) - fit.b).max() < 1e-6
+
+
+def test_several_starts_for_one_set_of_rays_broadcast():
+    s, l, r = _noisy(12, 20)
+    starts = np.stack([s.b, -s.b])
+    fit = horn.relative_orientation(l, r, b0=starts, R0=s.R)
+    assert fit.b.shape == (2, 3) and fit.residuals.shape == (2, 20) and (fit.start == -1).all()
+    for k in range(2):
+        one = horn.relative_orientation(l, r, b0=starts[k], R0=s.R)
+        assert np.array_equal(one.b, fit.b[k]) and np.array_equal(one.R, fit.R[k])
+    with pytest.raises(ValueError, match=r"stack shapes of the rays \(3,\), of b0 \(2,\)"):
+        horn.relative_orientation(np.stack([l] * 3), np.stack([r] * 3), b0=starts, R0=s.R)
+
+
+def test_coplanarity_terms_broadcast_every_output_over_poses_and_rays():
+    """Four baselines with one rotation: ``c = r' x l`` does not depend on ``b``, yet has the stack shape."""
+    s = horn.synthetic_scene(13, 6)
+    b, R = np.stack([s.b] * 4), s.R
+    t, c, d = horn.coplanarity_terms(s.l, s.r, b, R)
+    assert t.shape == (4, 6) and c.shape == (4, 6, 3) and d.shape == (4, 6, 3)
+    D, gb, gw = horn.variance_terms(s.l, s.r, b, R)
+    assert D.shape == (4, 6) and gb.shape == (4, 6, 3) and gw.shape == (4, 6, 3)
