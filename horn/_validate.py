@@ -6,8 +6,15 @@ member (``first at stack index (i, j)``).  The checks that concern single member
 cannot hold) are written as boolean masks, so that a caller that asked for per-member results
 (``invalid="nan"``) gets the mask instead of the error.
 
-Numbers are scaled by powers of two only, which is exact: a scaled formula gives bit for bit
-what the unscaled one gives wherever the unscaled one neither overflows nor underflows.
+Numbers are scaled by powers of two only, which is exact while no scaled number is subnormal.
+So a scaled formula gives bit for bit what the unscaled one would give with an unbounded
+exponent range, except where a scaled intermediate result falls below 2^-1022: it is then
+rounded to a multiple of 2^-1074, an absolute error of at most 2^-1075 where the largest scaled
+entry is about 1, which is below the rounding of every term of that size.  Scaling a whole
+matrix by its largest entry can therefore lose a product of entries far smaller than the
+largest, as in ``det(diag(1e150, 1e-150, 1))``; the determinant and the column cross products
+scale each column on its own instead, and their tests bound the error against exact rational
+arithmetic for columns of any size.
 """
 import math
 import numbers
@@ -81,7 +88,13 @@ def real_array(x, name, trailing=(), finite=True):
             raise ValueError(f"{name} is not an array of numbers: {err}") from None
         if a.dtype.kind not in "iuf":
             raise ValueError(f"{name} must hold real numbers, got dtype {a.dtype}")
-        a = a.astype(np.float64, copy=False)
+        wide = a
+        with np.errstate(over="ignore"):                 # long doubles beyond 1.8e308 become inf
+            a = a.astype(np.float64, copy=False)
+        if wide.dtype.kind == "f" and wide.dtype.itemsize > 8:
+            axes = tuple(range(a.ndim - len(trailing), a.ndim)) if a.ndim >= len(trailing) else ()
+            require((np.isfinite(wide) & ~np.isfinite(a)).any(axis=axes),
+                    f"{name} has entries too large for float64{{at}}: beyond 1.8e308")
     if a.ndim < len(trailing) or a.shape[a.ndim - len(trailing):] != tuple(trailing):
         want = "(" + ", ".join(["..."] + [str(n) for n in trailing]) + ")"
         raise ValueError(f"{name} must have shape {want}, got {a.shape}")

@@ -27,8 +27,8 @@ def column_crosses(E):
         Row 0 is ``e2 x e3``, row 1 is ``e3 x e1``, row 2 is ``e1 x e2``.  For
         ``E = B R`` row ``i`` equals ``(r_i . b) b`` (eqs 15-16).  This matrix
         is the adjugate of ``E``, the paper's ``Cofactors(E)`` of eq 19; see
-        :func:`horn.cofactors` for its transpose.  Computed on ``E`` scaled by a
-        power of two, so it is right wherever float64 can hold it.
+        :func:`horn.cofactors` for its transpose.  Computed on ``E`` with each
+        column scaled by its own power of two, so it is right wherever float64 can hold it.
 
     Raises
     ------
@@ -42,8 +42,9 @@ def column_crosses(E):
     >>> np.allclose(C, np.outer(R.T @ b, b))
     True
     """
-    E, e = v.scaled(v.matrices(E), (-2, -1))
-    out = v.unscaled(ew.column_crosses(E), 2 * e, "the column cross products", (-2, -1))
+    E, e = v.scaled(v.matrices(E), (-2,))               # each column by its own power of two
+    pair = (e.sum(axis=-1, keepdims=True) - e)[..., 0, :, None]   # row i: the exponents of the other two columns
+    out = v.unscaled(ew.column_crosses(E), pair, "the column cross products", (-2, -1))
     return out
 
 

@@ -67,7 +67,8 @@ def unskew(B, tol=v.DEFAULT_TOL):
     B = v.matrices(B, "B")
     tol = v.tolerance(tol)
     Bs, _ = v.scaled(B, (-2, -1))                       # |B + B^T| cannot overflow
-    sym = np.abs(Bs + ew.transpose(Bs)).max(axis=(-2, -1))
+    big = np.abs(Bs).max(axis=(-2, -1))
+    sym = np.abs(Bs + ew.transpose(Bs)).max(axis=(-2, -1)) / np.where(big > 0, big, 1.0)
     bad = ~(sym <= tol)
     worst = float(sym[bad].max()) if bad.any() else 0.0
     v.require(bad, f"B is not skew-symmetric within tol={tol:g}: |B + B^T| is {worst:.3g} of its largest entry{{at}}")

@@ -129,13 +129,15 @@ def critical_surface_points(b1, R1, b2, R2, directions):
     -------
     P : ndarray, shape (n, 3)
         The points on the surface, in left coordinates (``s`` may be negative: such a point is
-        behind the left camera).
+        behind the left camera).  The points do not depend on the lengths of ``directions`` or of ``b2``, and are
+        proportional to ``b1``.
 
     Raises
     ------
     ValueError
-        Where a ray is tangent to the quadric's cone at the left centre (``d^T M d = 0``): it meets
-        the surface only at the camera centre.
+        Where a ray is tangent to the quadric's cone at the left centre (``d^T M d = 0``, to
+        ``1e-12`` of ``|M| |d|^2``): it meets the surface only at the camera centre.  For a zero
+        ``b2``.
 
     Examples
     --------
@@ -145,13 +147,14 @@ def critical_surface_points(b1, R1, b2, R2, directions):
     >>> bool(abs(l[0] @ essential(b2, R2) @ r[0]) < 1e-12)
     True
     """
-    b1, b2 = v.vectors(b1, "b1"), v.vectors(b2, "b2")
+    b1 = v.vectors(b1, "b1")
+    b2 = v.vectors(b2, "b2", nonzero="a zero baseline makes E2 zero, which every ray pair satisfies")
     R1, R2 = v.rotations(R1, "R1"), v.rotations(R2, "R2")
-    d = v.ray_sets(directions, "directions")
-    M = ew.matmul(essential(b2, R2), ew.transpose(R1))
-    num = ew.dot(d, ew.matvec(M, b1))
+    d = v.unit(v.ray_sets(directions, "directions"))
+    M = ew.matmul(essential(v.unit(b2), R2), ew.transpose(R1))     # |M|_F = sqrt(2): the length of b2 cancels
+    b1s, e1 = v.scaled(b1, (-1,))                                   # P is proportional to b1
+    num = ew.dot(d, ew.matvec(M, b1s))
     den = ew.dot(d, ew.matvec(M[..., None, :, :], d))
-    scale = np.maximum(np.abs(num), np.sqrt(ew.dot(d, d)) * np.abs(den)) + np.finfo(float).tiny
-    v.require(~(np.abs(den) > 1e-12 * scale), "a direction meets the critical surface only at the camera "
-                                               "centre{at}: d^T M d = 0")
-    return (num / den)[..., None] * d
+    v.require(~(np.abs(den) > 1e-12), "a direction meets the critical surface only at the camera "
+                                      "centre{at}: d^T M d = 0 (to 1e-12 of |M| |d|^2)")
+    return v.unscaled((num / den)[..., None] * d, e1[..., None, :], "a point of the critical surface", (-1,))

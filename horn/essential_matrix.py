@@ -32,7 +32,9 @@ def det(E):
     result, exact zeros included, is the same bit for bit on every machine.
     ``np.linalg.det`` is LAPACK's LU factorization instead, whose operations depend on the
     machine's BLAS kernel: on a singular matrix the two give different rounding noise, and
-    whether it is exactly zero differs from one machine to the next.
+    whether it is exactly zero differs from one machine to the next.  Each column is first
+    scaled by its own power of two, which is exact, so that entries of very different sizes in
+    different columns (``diag(1e150, 1e-150, 1)``) do not underflow in the products.
 
     Parameters
     ----------
@@ -54,8 +56,8 @@ def det(E):
     >>> float(det(essential([1, 2, 3], np.eye(3))))  # integer entries: exactly 0
     0.0
     """
-    E, e = v.scaled(v.matrices(E), (-2, -1))
-    out = v.unscaled(ew.det(E), 3 * e[..., 0, 0], "det E", ())
+    E, e = v.scaled(v.matrices(E), (-2,))               # each column by its own power of two
+    out = v.unscaled(ew.det(E), e.sum(axis=-1)[..., 0], "det E", ())
     return out
 
 

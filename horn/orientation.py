@@ -95,13 +95,18 @@ def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
     b = v.vectors(b, "b", nonzero="a zero baseline fixes no rotation")
     bn = np.ldexp(b, -e.reshape(lead + (1,)))
     En = x.T.reshape(lead + (3, 3))
-    if check:
-        gap = _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(bn))
+    if check:     # a baseline of E scaled to [1/2, 1) has |b| < 2: a much longer one is refused unsquared
+        long = ~(np.abs(bn).max(axis=-1) <= 4.0)
+        gap = _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(np.where(long[..., None], 0.0, bn)))
+        gap = np.where(long, np.inf, gap)
         bad = ~(gap <= tol)
         worst = float(np.max(gap[bad])) if bad.any() else 0.0
         v.require(bad, f"b is not a baseline of E: b b^T differs from 1/2 Tr(E E^T) I - E E^T by {worst:.3g} "
                        f"(scale-free), over tol={tol:g}{{at}}")
+    bs, k = v.scaled(bn, (-1,))          # b = bs 2^k: R = (C 2^-k - Bs E) 2^-k / (bs . bs), no b . b to overflow
+    k = k[..., None]
     with np.errstate(all="ignore"):
-        R = (ew.transpose(ew.column_crosses(En)) - ew.matmul(ew.skew(bn), En)) / ew.dot(bn, bn)[..., None, None]
+        R = np.ldexp(np.ldexp(ew.transpose(ew.column_crosses(En)), -k) - ew.matmul(ew.skew(bs), En), -k) \
+            / ew.dot(bs, bs)[..., None, None]
     v.require(~np.isfinite(R).all(axis=(-2, -1)), "b is far too long or too short for E, so eq 24 gives no finite R{at}")
     return R

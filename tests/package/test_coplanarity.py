@@ -54,3 +54,14 @@ def test_coplanarity_broadcasts_over_poses():
     assert res.shape == (4, 7)
     for k in range(4):
         assert np.array_equal(res[k], horn.coplanarity_residual(l[k], r[k], b[k], R[k]))
+
+
+def test_unskew_measures_the_asymmetry_against_the_largest_entry_itself():
+    """1.43e-8 of the largest entry is refused at tol=1e-8 and reported as such; 0.95e-8 is accepted."""
+    B = horn.skew([1.0, 2.0, 2.1])
+    B[0, 1] += 3e-8
+    with pytest.raises(ValueError, match=r"\|B \+ B\^T\| is 1\.43e-08 of its largest entry"):
+        horn.unskew(B, tol=1e-8)
+    B = horn.skew([1.0, 2.0, 2.1])
+    B[0, 1] += 2e-8
+    assert np.allclose(horn.unskew(B, tol=1e-8), [1.0, 2.0, 2.1])

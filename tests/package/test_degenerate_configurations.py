@@ -115,3 +115,20 @@ def test_bad_arguments_are_value_errors():
         horn.eight_point_system(s.l, s.r[:5])
     with pytest.raises(ValueError, match="R1"):
         horn.critical_surface_points(s.b, 2 * s.R, s.b, s.R, s.l)
+
+
+@pytest.mark.parametrize("length", [1.0, 1e12, 1e-11, 1e-300, 1e300])
+def test_critical_surface_points_do_not_depend_on_the_lengths_of_the_directions_or_of_b2(length):
+    b1, R1, b2, R2 = np.array([1.0, 0, 0]), np.eye(3), np.array([1.0, 0.1, 0]), horn.rodrigues([0, 1, 0], 0.1)
+    d = np.array([[0.1, 0.2, 1.0], [-0.3, 0.1, 1.0]])
+    P = horn.critical_surface_points(b1, R1, b2, R2, d)
+    assert np.allclose(horn.critical_surface_points(b1, R1, b2, R2, length * d), P, rtol=1e-14, atol=0)
+    assert np.allclose(horn.critical_surface_points(b1, R1, length * b2, R2, d), P, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("length", [4e8, 1e-8, 1e150])
+def test_critical_surface_points_scale_with_the_first_baseline(length):
+    b1, R1, b2, R2 = np.array([1.0, 0, 0]), np.eye(3), np.array([1.0, 0.1, 0]), horn.rodrigues([0, 1, 0], 0.1)
+    d = np.array([[0.1, 0.2, 1.0]])
+    P = horn.critical_surface_points(b1, R1, b2, R2, d)
+    assert np.allclose(horn.critical_surface_points(length * b1, R1, b2, R2, d), length * P, rtol=1e-14, atol=0)

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
+from hypothesis.extra.numpy import arrays
 
 import horn
 from conftest import baselines, rotations, scales
@@ -85,3 +86,36 @@ def test_is_essential_is_what_decompose_accepts(b, R, eps):
         except ValueError:
             accepted = False
         assert accepted == bool(horn.is_essential(E, tol=tol))
+
+
+#: Matrices whose columns have magnitudes of their own, from 1e-200 to 1e100.
+spread_columns = st.tuples(*[st.tuples(unit, st.integers(-200, 100)) for unit in
+                             [arrays(np.float64, 3, elements=st.floats(-1.0, 1.0, allow_nan=False))] * 3]).map(
+    lambda cols: np.stack([c * 10.0 ** k for c, k in cols], axis=-1))
+
+
+def _exact_det(E):
+    from fractions import Fraction as F
+    e = [[F(float(x)) for x in row] for row in E]
+    terms = [e[0][0] * e[1][1] * e[2][2], -e[0][0] * e[1][2] * e[2][1], -e[0][1] * e[1][0] * e[2][2],
+             e[0][1] * e[1][2] * e[2][0], e[0][2] * e[1][0] * e[2][1], -e[0][2] * e[1][1] * e[2][0]]
+    return sum(terms), sum(abs(t) for t in terms)
+
+
+def test_det_does_not_underflow_where_the_columns_differ_in_size():
+    assert horn.det(np.diag([1e150, 1e-150, 1.0])) == 1.0
+    assert horn.det(np.diag([1e-300, 1e300, 1.0])) == 1.0
+
+
+@given(spread_columns)
+def test_det_is_as_accurate_as_exact_range_arithmetic_for_columns_of_any_size(E):
+    """The error is a few units of rounding of the largest term, plus underflow below 2^-1074 of the columns' scale."""
+    from fractions import Fraction as F
+    exact, size = _exact_det(E)
+    scale = F(2) ** int(sum(np.frexp(np.abs(E).max(axis=0))[1]))
+    try:
+        got = horn.det(E)
+    except ValueError as err:
+        assert "too large for float64" in str(err) and abs(exact) > F(1.7e308)
+        return
+    assert abs(F(float(got)) - exact) <= F(2) ** -50 * size + F(2) ** -1070 * scale + F(2) ** -1074

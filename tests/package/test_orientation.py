@@ -60,3 +60,18 @@ def test_the_readable_path_and_the_kernel_path_agree(b, R, k):
     sol = horn.decompose(E)
     for kb, kR in zip(sol.b, sol.R):
         assert np.abs(horn.rotation_from_essential(E, kb) - kR).max() < 1e-14
+
+
+@pytest.mark.parametrize("length", [1e200, 1e-200, 1e155])
+def test_a_baseline_far_too_long_or_short_is_refused_without_a_warning(length):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="b is not a baseline of E"):
+            horn.rotation_from_essential(horn.skew([1, 0, 0]), [length, 0, 0])
+        try:      # unchecked, eq 24 gives (e1 e1^T - L (e1 e1^T - I)) / L^2 for b = L e1, if float64 holds it
+            R = horn.rotation_from_essential(horn.skew([1, 0, 0]), [length, 0, 0], check=False)
+        except ValueError as err:
+            assert length < 1 and "far too long or too short" in str(err)
+            return
+    assert length > 1 and np.allclose(R * length, np.diag([0.0, 1.0, 1.0]), rtol=0, atol=1e-15)

@@ -226,3 +226,14 @@ def test_any_matrix_gives_a_finite_result_or_a_value_error_and_never_a_warning(f
         part = np.asarray(part)
         if part.dtype.kind == "f" and not (isinstance(out, horn.MaskedSolutions) and not out.valid):
             assert np.isfinite(part).all(), f"{f} returned {part}"
+
+
+@pytest.mark.skipif(np.finfo(np.longdouble).max <= np.finfo(np.float64).max, reason="long double is float64 here")
+def test_a_long_double_beyond_float64_is_refused_as_too_large_without_a_warning():
+    E = np.stack([horn.random_essential(0).E.astype(np.longdouble)] * 2)
+    E[1, 0, 1] = np.longdouble("1e400")
+    for call in (horn.decompose, horn.det, horn.column_crosses, lambda m: horn.skew(m[..., 1])):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with pytest.raises(ValueError, match=r"too large for float64 \(first at stack index \(1,\)\)"):
+                call(E)
