@@ -42,11 +42,10 @@ def ratio_in_turn(f, g, repeat=25):
 
 
 def errors(b_est, R_est, b, R):
-    """Largest rotation error (max abs entry) and baseline direction error (radians) over the stack."""
-    rot = np.minimum(np.abs(R_est[:, 0] - R).max(axis=(1, 2)), np.abs(R_est[:, 1] - R).max(axis=(1, 2)))
-    u = b / np.linalg.norm(b, axis=1, keepdims=True)
-    v = b_est / np.linalg.norm(b_est, axis=1, keepdims=True)
-    ang = np.arcsin(np.clip(np.linalg.norm(np.cross(u, v), axis=1), 0, 1))
+    """Largest rotation angle error and baseline direction error (radians) over the stack, for the nearer
+    of the two solutions and either sign of the baseline (horn.rotation_error, horn.baseline_error)."""
+    rot = np.minimum(horn.rotation_error(R_est[:, 0], R), horn.rotation_error(R_est[:, 1], R))
+    ang = np.minimum(horn.baseline_error(b_est, b), horn.baseline_error(-b_est, b))
     return rot.max(), ang.max()
 
 
@@ -93,7 +92,7 @@ def run(N, repeat=3, seed=1990):
 def report(N, rows, single, ratios):
     base = rows["horn.decompose"][0]
     print(f"{N:,} exact essential matrices, one random stack")
-    print(f"{'method':34s} {'matrices/s':>12s} {'horn is x faster':>17s} {'max |R - R_true|':>17s} {'max b angle':>12s} {'one matrix':>11s}")
+    print(f"{'method':34s} {'matrices/s':>12s} {'horn is x faster':>17s} {'max R angle':>17s} {'max b angle':>12s} {'one matrix':>11s}")
     for name, (t, rot, ang) in rows.items():
         print(f"{name:34s} {N / t:12.3g} {t / base:17.1f} {rot:17.1e} {ang:12.1e} {single[name] * 1e6:9.1f} us")
     svd = rows["SVD method (numpy, batched)"]

@@ -18,7 +18,7 @@ module                           chapter                                        
 ``noisy_essential``              12 When E is not essential (eight-point method)
 ``least_squares``                13 Least-squares relative orientation                  2-5
 ``degenerate_configurations``    14 Degenerate configurations
-``scene``                        random poses and synthetic scenes for every chapter
+``scene``                        random poses, synthetic scenes, pose errors
 ``symbolic``                     symbolic helpers for the proofs (needs sympy)
 ===============================  =====================================================  ==========
 
@@ -38,7 +38,8 @@ from .least_squares import Orientation, coplanarity_terms, horn_weights, relativ
 from .notation import from_opencv, swap_cameras, to_opencv
 from .orientation import cofactors, rotation_from_essential
 from .pixels_to_rays import essential_from_fundamental, fundamental_from_essential, pixels_from_rays, rays_from_pixels
-from .scene import Pose, Scene, random_essential, random_rotation, rotation_from_quaternion, synthetic_scene
+from .scene import (Pose, Scene, baseline_error, random_essential, random_rotation, rotation_error,
+                    rotation_from_quaternion, synthetic_scene)
 from .solutions import MaskedSolutions, Solutions, decompose, flip, four_solutions, rodrigues
 from .svd_method import svd_decompose
 
@@ -58,4 +59,5 @@ __all__ = [
     "to_opencv", "from_opencv", "swap_cameras",
     "rays_from_pixels", "pixels_from_rays", "fundamental_from_essential", "essential_from_fundamental",
     "random_rotation", "random_essential", "synthetic_scene", "rotation_from_quaternion", "Pose", "Scene",
+    "rotation_error", "baseline_error",
 ]

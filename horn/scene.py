@@ -1,4 +1,5 @@
-"""Random rotations, essential matrices and synthetic two-camera scenes for tests and chapters."""
+"""Random rotations, essential matrices and synthetic two-camera scenes for tests and chapters, and the errors
+of an estimated pose against the true one."""
 from typing import NamedTuple
 
 import numpy as np
@@ -162,8 +163,7 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
     fov = v.real_number(fov, "fov", 0.0, low_open=True)
     rng = np.random.default_rng(rng)
     if b is None:
-        b = rng.standard_normal(3)
-        b /= np.sqrt(ew.dot(b, b))
+        b = v.unit(rng.standard_normal(3))
     if R is None:
         R = rodrigues(rng.standard_normal(3), rng.uniform(0.0, 0.5))
     b = v.vectors(b, "b")
@@ -188,3 +188,62 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0):
     P = np.concatenate(kept)[:n]
     Pr = ew.matvec(ew.transpose(R), P - b)
     return Scene(P, P / P[:, 2:], Pr / Pr[:, 2:], b, R, essential(b, R))
+
+
+def rotation_error(R, R_true):
+    """The angle of the rotation ``R R_true^T``, in radians: how far the rotation ``R`` is from ``R_true``.
+
+    With ``Q = R R_true^T``, ``2 cos(angle) = Tr Q - 1`` and ``2 sin(angle) = |q|``, ``q`` the vector
+    of ``Q - Q^T`` (:func:`horn.unskew`); the angle is ``atan2(|q|, Tr Q - 1)``, accurate to
+    rounding at every angle, where ``arccos((Tr Q - 1) / 2)`` loses half the digits near 0.
+
+    Parameters
+    ----------
+    R, R_true : array_like, shape (..., 3, 3)
+        Rotations (orthonormal within 1e-8, determinant +1); leading dimensions broadcast.
+
+    Returns
+    -------
+    angle : ndarray, shape (...)
+        In [0, pi].
+
+    Examples
+    --------
+    >>> R = rodrigues([1, 2, 3], 0.3)
+    >>> angle = rotation_error(rodrigues([0, 0, 1], 1e-9) @ R, R)
+    >>> bool(abs(angle - 1e-9) < 1e-15)
+    True
+    """
+    R, R_true = v.rotations(R, "R"), v.rotations(R_true, "R_true")
+    Q = ew.matmul(R, ew.transpose(R_true))
+    q = ew.vector((Q[..., 2, 1] - Q[..., 1, 2], Q[..., 0, 2] - Q[..., 2, 0], Q[..., 1, 0] - Q[..., 0, 1]))
+    return np.arctan2(np.sqrt(ew.dot(q, q)), ew.trace(Q) - 1.0)
+
+
+def baseline_error(b, b_true):
+    """The angle between the directions of two baselines, in radians; their lengths do not matter.
+
+    It is ``atan2(|u x w|, u . w)`` for the unit vectors ``u`` and ``w``, accurate at every angle.
+    The sign counts: ``-b_true`` is ``pi`` from ``b_true``.
+
+    Parameters
+    ----------
+    b, b_true : array_like, shape (..., 3)
+        Non-zero vectors; leading dimensions broadcast.
+
+    Returns
+    -------
+    angle : ndarray, shape (...)
+        In [0, pi].
+
+    Examples
+    --------
+    >>> float(baseline_error([2.0, 0, 0], [0, 5.0, 0])) == np.pi / 2
+    True
+    >>> float(baseline_error([1.0, 0, 0], [-3.0, 0, 0])) == np.pi
+    True
+    """
+    u = v.unit(v.vectors(b, "b", nonzero="a zero baseline has no direction"))
+    w = v.unit(v.vectors(b_true, "b_true", nonzero="a zero baseline has no direction"))
+    n = ew.cross(u, w)
+    return np.arctan2(np.sqrt(ew.dot(n, n)), ew.dot(u, w))
