@@ -1,7 +1,7 @@
 """What the book's proof cells establish when they run, equation by equation.
 
 Every statement of the paper is registered once in :mod:`horn.statements`.  A proof cell ends by
-calling :func:`horn.symbolic.establish`, which decides the statement and, when the environment
+calling :func:`horn.statements.establish`, which decides the statement and, when the environment
 names a file in ``HORN_PROOF_RECORD``, writes its label there.  :func:`established` executes the
 chapters with such a file and reads what each one established; the proof ledger page and
 ``tests/book/test_proofs.py`` are built from that, never from cell tags alone.  The result is cached

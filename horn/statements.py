@@ -7,11 +7,13 @@ slash where a box states several facts (``eq-28/trace``).  A statement is an ide
 pair that is ``distinct``.  Its hypotheses name the expressions that must not vanish: a
 statement may divide by ``b . b`` only when it says ``b != 0``.
 
-A proof cell of the book ends by calling :func:`horn.symbolic.establish` with its label and the
+A proof cell of the book ends by calling :func:`establish` with its label and the
 two sides it derived.  That checks that they are the registered statement, decides it exactly,
 checks every denominator against the hypotheses, and records it; the proof ledger lists what
 execution so established.
 """
+import json
+import os
 from functools import lru_cache
 from typing import NamedTuple
 
@@ -237,6 +239,41 @@ def statement(label):
     if label not in found:
         raise KeyError(f"no statement {label!r} is registered; the labels are {', '.join(found)}")
     return found[label]
+
+
+#: The labels that :func:`establish` has established in this process, in order.
+ESTABLISHED = []
+_COVERED = set()
+
+
+def establish(label, lhs, rhs):
+    """Establish the registered statement ``label`` from the two sides a proof cell derived.
+
+    Looks the statement up, checks once that its hypotheses cover every denominator of its sides
+    (:func:`horn.symbolic.covered`), checks that ``lhs`` and ``rhs`` are its two sides and that
+    it holds exactly (:func:`horn.symbolic.holds`), and records the label in :data:`ESTABLISHED`
+    and, when the environment names one, in the file ``$HORN_PROOF_RECORD`` (one JSON line a
+    statement).  Raises AssertionError, naming the statement, when any of this fails.
+
+    >>> b, q, R = hs.general_pose()
+    >>> establish("eq-6", hs.skew(b) * b, sp.zeros(3, 1))
+    True
+    >>> establish("eq-6", hs.skew(b) * b, b)
+    Traceback (most recent call last):
+    ...
+    AssertionError: eq-6: the right side is not the registered statement's
+    """
+    s = statement(label)
+    if label not in _COVERED:
+        hs.covered(s)
+        _COVERED.add(label)
+    hs.holds(s, lhs, rhs)
+    ESTABLISHED.append(label)
+    record = os.environ.get("HORN_PROOF_RECORD")
+    if record:
+        with open(record, "a", encoding="utf-8") as out:
+            out.write(json.dumps({"label": label}) + "\n")
+    return True
 
 
 def equation_of(label):

@@ -7,14 +7,11 @@ included, as ``q`` ranges over the non-zero quaternions.  An identity is proved
 when ``lhs - rhs`` reduces to exactly zero as a rational function of the
 symbols (:func:`is_zero`); no floating-point number may take part.
 """
-import json
-import os
-
 import sympy as sp
 from sympy.core import random as sympy_random
 
 __all__ = ["vector", "skew", "quaternion_matrix", "rotation_from_quaternion", "det", "cofactors", "general_pose", "general_essential",
-           "is_zero", "decide", "establish", "ESTABLISHED", "reduced", "equal"]
+           "is_zero", "decide", "covered", "holds", "reduced", "equal"]
 
 
 def vector(name, n=3):
@@ -158,7 +155,7 @@ def is_zero(expr):
     that the entry is 0/0, as a division by ``det E`` would be), a floating-point number, an
     expression outside the class, an empty matrix, and anything that is not a sympy object
     (``0``, ``"0"``, ``True``).  Which denominators may vanish is the business of the
-    statement's hypotheses: see :func:`establish`.
+    statement's hypotheses: see :func:`holds`.
 
     >>> b = vector("b")
     >>> is_zero(skew(b) * b)
@@ -233,10 +230,6 @@ def decide(lhs, rhs, nonzero=()):
     return True
 
 
-#: The labels that :func:`establish` has established in this process, in order.
-ESTABLISHED = []
-
-
 def _nonzero_difference(d, nonzero):
     """Whether ``d`` (a number, vector or matrix) is non-zero under the hypotheses ``nonzero``."""
     entries = [sp.cancel(x) for x in _entries(d if isinstance(d, sp.MatrixBase) else sp.sympify(d), "establish")]
@@ -260,50 +253,28 @@ def covered(statement):
             _check_denominator(_fraction(e)[1], factors, what)
 
 
-_COVERED = set()
+def holds(statement, lhs, rhs):
+    """Raise AssertionError, naming the statement, unless ``lhs`` and ``rhs`` are its two sides and it holds.
 
-
-def establish(label, lhs, rhs):
-    """Establish the registered statement ``label`` from the two sides a proof cell derived.
-
-    Checks that ``lhs`` and ``rhs`` are exactly the registered statement's sides (so a cell
-    cannot prove something else under the label), decides it exactly under the statement's
-    hypotheses (:func:`decide`), and records the label in :data:`ESTABLISHED` and, when the
-    environment names one, in the file ``$HORN_PROOF_RECORD`` (one JSON line a statement).  A
-    ``distinct`` statement is established when its invariant takes values at ``lhs`` and
-    ``rhs`` whose difference is non-zero under the hypotheses (``Tr(R_- R^T) = -1`` against 3).
-    Raises AssertionError, naming the statement, when any of this fails.
-
-    >>> b, q, R = general_pose()
-    >>> establish("eq-6", skew(b) * b, sp.zeros(3, 1))
-    True
-    >>> establish("eq-6", skew(b) * b, b)
-    Traceback (most recent call last):
-    ...
-    AssertionError: eq-6: the right side is not the registered statement's
+    ``statement`` is a registered :class:`horn.statements.Statement`.  The two sides given must
+    be the registered ones, decided exactly under the statement's hypotheses (:func:`decide`), so
+    that a proof cannot prove something else under the label.  An ``equal`` statement must then
+    hold; for a ``distinct`` one its invariant must take values at ``lhs`` and ``rhs`` whose
+    difference is non-zero under the hypotheses (``Tr(R_- R^T) = -1`` against 3).
+    :func:`horn.statements.establish` calls this after looking the label up.
     """
-    from .statements import statement
-    s = statement(label)
-    if label not in _COVERED:
-        covered(s)
-        _COVERED.add(label)
-    hyp = [e for _, e in s.nonzero]
-    for side, mine, theirs in (("left", lhs, s.lhs), ("right", rhs, s.rhs)):
+    label, hyp = statement.label, [e for _, e in statement.nonzero]
+    for side, mine, theirs in (("left", lhs, statement.lhs), ("right", rhs, statement.rhs)):
         if isinstance(theirs, sp.MatrixBase) != isinstance(mine, sp.MatrixBase) or (
                 isinstance(theirs, sp.MatrixBase) and mine.shape != theirs.shape):
             raise AssertionError(f"{label}: the {side} side has the wrong shape for the registered statement")
         if not decide(mine, theirs, hyp):
             raise AssertionError(f"{label}: the {side} side is not the registered statement's")
-    if s.kind == "equal":
+    if statement.kind == "equal":
         if not decide(lhs, rhs, hyp):
             raise AssertionError(f"{label} does not hold")
-    elif not _nonzero_difference(s.invariant(lhs) - s.invariant(rhs), hyp):
+    elif not _nonzero_difference(statement.invariant(lhs) - statement.invariant(rhs), hyp):
         raise AssertionError(f"{label}: the two sides are not shown to be distinct")
-    ESTABLISHED.append(label)
-    record = os.environ.get("HORN_PROOF_RECORD")
-    if record:
-        with open(record, "a", encoding="utf-8") as out:
-            out.write(json.dumps({"label": label}) + "\n")
     return True
 
 

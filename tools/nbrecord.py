@@ -3,7 +3,7 @@
 Each notebook is executed once per configuration (plain under ``make test``, perturbed and
 reduced-SIMD under ``make portable``), by nbval.  For every notebook nbval runs, this plugin keeps
 
-* the labels the notebook's proof cells established: ``horn.symbolic.establish`` appends each to
+* the labels the notebook's proof cells established: ``horn.statements.establish`` appends each to
   the file named by ``$HORN_PROOF_RECORD``, which is set for the notebook's kernel alone;
 * every code cell's outputs as nbval received them from the kernel, figures included;
 

@@ -1,7 +1,7 @@
 """What executing the book established, statement by statement, and the proof ledger's page.
 
 Every statement is registered once in ``horn/statements.py``.  These tests read the record of what
-the chapters' ``hs.establish`` calls recorded when the book ran (``book/proofs.py``: made by the
+the chapters' ``establish`` calls recorded when the book ran (``book/proofs.py``: made by the
 nbval run of ``make test``, see ``tools/nbrecord.py``, or by executing the chapters when there is no
 record for the current code): an emptied, deleted, weakened or ``assert True`` proof leaves its
 statement unestablished, and the test names it.  ``make test`` runs this file after the run that

@@ -42,7 +42,7 @@ def test_proof_cells_establish_their_own_statements_exactly_and_use_no_floats():
     for name, number, src, tags in found:
         where = f"{name} cell {number}"
         code = "\n".join(line.split("#")[0] for line in src.splitlines())
-        named = set(re.findall(r'hs\.establish\(f?"([\w/{}+-]+?)(?:/[^"]*)?"', code))
+        named = set(re.findall(r'(?<![\w.])establish\(f?"([\w/{}+-]+?)(?:/[^"]*)?"', code))
         assert named, f"{where} establishes nothing"
         assert named <= set(proofs.labels_of(tags)), f"{where} establishes {named} but is tagged {tags}"
         assert not FLOAT_LITERAL.search(code), f"{where} has a floating-point literal"

@@ -83,15 +83,15 @@ def test_every_mutant_of_every_statement_is_refuted_or_listed(label, mutant):
 def test_a_distinct_statement_made_equal_is_not_established(label):
     s = REGISTRY[label]
     with pytest.raises(AssertionError, match=label):
-        hs.establish(label, s.lhs, s.lhs)
+        statements.establish(label, s.lhs, s.lhs)
 
 
 def test_establish_refuses_another_statement_under_the_label():
     s = REGISTRY["eq-24"]
     with pytest.raises(AssertionError, match="eq-24: the right side"):
-        hs.establish("eq-24", s.lhs, 2 * s.rhs)
+        statements.establish("eq-24", s.lhs, 2 * s.rhs)
     with pytest.raises(AssertionError, match="eq-9: the left side"):
-        hs.establish("eq-9", sp.zeros(3, 3), sp.zeros(3, 3))
+        statements.establish("eq-9", sp.zeros(3, 3), sp.zeros(3, 3))
 
 
 @pytest.mark.parametrize("label", list(REGISTRY))

@@ -30,11 +30,20 @@ def test_no_private_name_crosses_a_module():
                 raise AssertionError(f"{path.name} uses {node.value.id}.{node.attr}")
 
 
-def test_no_import_cycle_between_chapter_modules():
-    graph = {}
-    for path in _modules():
-        tree = ast.parse(path.read_text())
-        graph[path.stem] = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.level and n.module}
+def _imports(tree):
+    """The modules of ``horn`` a module imports, at its top or inside a function: ``from .x import y`` and
+    ``from . import x``."""
+    found = set()
+    for n in ast.walk(tree):
+        if isinstance(n, ast.ImportFrom) and n.level:
+            found |= {n.module} if n.module else {alias.name for alias in n.names}
+    return found
+
+
+def test_no_import_cycle_between_the_modules():
+    """Chapter modules, the symbolic helpers and the statements' registry included."""
+    graph = {path.stem: _imports(ast.parse(path.read_text())) for path in _modules()}
+    assert "symbolic" in graph["statements"]
 
     def reach(start, seen):
         for nxt in graph.get(start, ()):
