@@ -85,6 +85,6 @@ def baseline_from_columns(E, tol=v.DEFAULT_TOL, check=True):
     v.require(best[..., 0] == 0, "E has rank below 2, so no pair of its columns fixes a baseline{at}")
     c = np.take_along_axis(C, k[..., None], axis=-2)[..., 0, :]
     half_trace = 0.5 * ew.trace(ew.matmul(En, ew.transpose(En)))
-    b = ew.sign_rule(c * np.sqrt(half_trace[..., None] / best))
+    b = ew.sign_rule(v.unit(c) * np.sqrt(half_trace[..., None]))     # no division by a |c|^2 that may underflow
     out = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))
     return out

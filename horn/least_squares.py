@@ -86,7 +86,16 @@ def coplanarity_terms(l, r, b, R):
     """
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
-    return _coplanarity(l, r, b, R)[:3]
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _coplanarity(l, r, b, R)[:3]
+    return _finite(out, "the coplanarity terms")
+
+
+def _finite(parts, name):
+    """``parts`` if every entry is finite; else a ValueError: products of long rays or baselines overflowed."""
+    bad = ~np.isfinite(parts[0]) | np.logical_or.reduce([~np.isfinite(p).all(axis=-1) for p in parts[1:]])
+    v.require(bad, f"{name} are too large for float64{{at}}: scale the rays and the baseline to unit length")
+    return parts
 
 
 def horn_weights(l, r, b, R):
@@ -178,8 +187,10 @@ def variance_terms(l, r, b, R):
     """
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
-    t, c, d, rp = _coplanarity(l, r, b, R)
-    return _variance(l, rp, b[..., None, :], t, c, d)
+    with np.errstate(over="ignore", invalid="ignore"):
+        t, c, d, rp = _coplanarity(l, r, b, R)
+        out = _variance(l, rp, b[..., None, :], t, c, d)
+    return _finite(out, "the variance terms")
 
 
 def _variance(l, rp, b, t, c, d):

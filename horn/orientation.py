@@ -93,18 +93,18 @@ def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
     """
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     b = v.vectors(b, "b", nonzero="a zero baseline fixes no rotation")
-    bn = np.ldexp(b, -e.reshape(lead + (1,)))
+    bs, k = v.scaled(b, (-1,))            # b = bs 2^kb; at the scale of E (entries in [1/2, 1)) it is bs 2^k
+    k = k - e.reshape(lead + (1,))
     En = x.T.reshape(lead + (3, 3))
-    if check:     # a baseline of E scaled to [1/2, 1) has |b| < 2: a much longer one is refused unsquared
-        long = ~(np.abs(bn).max(axis=-1) <= 4.0)
-        gap = _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(np.where(long[..., None], 0.0, bn)))
-        gap = np.where(long, np.inf, gap)
+    if check:     # a baseline of E at that scale has |b| < 2: a much longer one is refused unsquared
+        long = ~(k[..., 0] <= 2)
+        bn = np.ldexp(bs, np.where(long[..., None], 0, k))
+        gap = np.where(long, np.inf, _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(bn)))
         bad = ~(gap <= tol)
         worst = float(np.max(gap[bad])) if bad.any() else 0.0
         v.require(bad, f"b is not a baseline of E: b b^T differs from 1/2 Tr(E E^T) I - E E^T by {worst:.3g} "
                        f"(scale-free), over tol={tol:g}{{at}}")
-    bs, k = v.scaled(bn, (-1,))          # b = bs 2^k: R = (C 2^-k - Bs E) 2^-k / (bs . bs), no b . b to overflow
-    k = k[..., None]
+    k = k[..., None]                      # R = (C 2^-k - Bs E) 2^-k / (bs . bs): no b . b to overflow
     with np.errstate(all="ignore"):
         R = np.ldexp(np.ldexp(ew.transpose(ew.column_crosses(En)), -k) - ew.matmul(ew.skew(bs), En), -k) \
             / ew.dot(bs, bs)[..., None, None]

@@ -5,7 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import event, given, strategies as st
 from hypothesis.extra.numpy import arrays
 
 import horn
@@ -237,3 +237,110 @@ def test_a_long_double_beyond_float64_is_refused_as_too_large_without_a_warning(
             warnings.simplefilter("error")
             with pytest.raises(ValueError, match=r"too large for float64 \(first at stack index \(1,\)\)"):
                 call(E)
+
+
+def _rotation(q):
+    """The rotation of a drawn quaternion, or the identity where it is no rotation."""
+    try:
+        return horn.rotation_from_quaternion(q)
+    except ValueError:
+        return np.eye(3)
+
+
+_K = [[1e3, 0, 320], [0, 1e3, 240], [0, 0, 1]]
+
+#: Every public function, called on drawn input: a matrix E, vectors v and w, ray sets L and M of 8 rays, a
+#: quaternion q (``_rotation(q)`` is a rotation) and a number x.
+FUZZ = {
+    "skew": lambda E, v, w, L, M, q, x: horn.skew(v),
+    "unskew": lambda E, v, w, L, M, q, x: horn.unskew(horn.skew(v) if x > 0 else E),
+    "essential": lambda E, v, w, L, M, q, x: horn.essential(v, _rotation(q)),
+    "coplanarity_residual": lambda E, v, w, L, M, q, x: horn.coplanarity_residual(L, M, v, _rotation(q)),
+    "det": lambda E, v, w, L, M, q, x: horn.det(E),
+    "essential_residual": lambda E, v, w, L, M, q, x: horn.essential_residual(E),
+    "is_essential": lambda E, v, w, L, M, q, x: horn.is_essential(E),
+    "baseline_from_essential": lambda E, v, w, L, M, q, x: horn.baseline_from_essential(E, check=False),
+    "baseline_outer": lambda E, v, w, L, M, q, x: horn.baseline_outer(E, check=False),
+    "baseline_from_columns": lambda E, v, w, L, M, q, x: horn.baseline_from_columns(E, check=False),
+    "column_crosses": lambda E, v, w, L, M, q, x: horn.column_crosses(E),
+    "cofactors": lambda E, v, w, L, M, q, x: horn.cofactors(E),
+    "rotation_from_essential": lambda E, v, w, L, M, q, x: horn.rotation_from_essential(E, v, check=False),
+    "decompose": lambda E, v, w, L, M, q, x: horn.decompose(E, check=False),
+    "four_solutions": lambda E, v, w, L, M, q, x: horn.four_solutions(E, invalid="nan"),
+    "flip": lambda E, v, w, L, M, q, x: horn.flip(v),
+    "rodrigues": lambda E, v, w, L, M, q, x: horn.rodrigues(v, x),
+    "depths": lambda E, v, w, L, M, q, x: horn.depths(L, M, v, _rotation(q)),
+    "in_front": lambda E, v, w, L, M, q, x: horn.in_front(L, M, v, _rotation(q)),
+    "is_positive": lambda E, v, w, L, M, q, x: horn.is_positive(L, M, v, _rotation(q)),
+    "count_positive": lambda E, v, w, L, M, q, x: horn.count_positive(horn.essential(v, _rotation(q)), L, M),
+    "positive_solution": lambda E, v, w, L, M, q, x: horn.positive_solution(E, L, M, strict=False, check=False),
+    "svd_decompose": lambda E, v, w, L, M, q, x: horn.svd_decompose(E, check=False),
+    "eight_point": lambda E, v, w, L, M, q, x: horn.eight_point(L, M),
+    "nearest_essential": lambda E, v, w, L, M, q, x: horn.nearest_essential(E),
+    "nearest_rotation": lambda E, v, w, L, M, q, x: horn.nearest_rotation(E),
+    "relative_pose": lambda E, v, w, L, M, q, x: horn.relative_pose(L, M),
+    "relative_orientation": lambda E, v, w, L, M, q, x: horn.relative_orientation(L, M, max_iter=30),
+    "horn_weights": lambda E, v, w, L, M, q, x: horn.horn_weights(L, M, v, _rotation(q)),
+    "coplanarity_terms": lambda E, v, w, L, M, q, x: horn.coplanarity_terms(L, M, v, _rotation(q)),
+    "variance_terms": lambda E, v, w, L, M, q, x: horn.variance_terms(L, M, v, _rotation(q)),
+    "eight_point_system": lambda E, v, w, L, M, q, x: horn.eight_point_system(L, M),
+    "eight_point_rank": lambda E, v, w, L, M, q, x: horn.eight_point_rank(L, M),
+    "parallax": lambda E, v, w, L, M, q, x: horn.parallax(L, M, _rotation(q)),
+    "critical_surface_points": lambda E, v, w, L, M, q, x: horn.critical_surface_points(v, _rotation(q), w, np.eye(3), L),
+    "to_opencv": lambda E, v, w, L, M, q, x: horn.to_opencv(v, _rotation(q)),
+    "from_opencv": lambda E, v, w, L, M, q, x: horn.from_opencv(_rotation(q), v),
+    "swap_cameras": lambda E, v, w, L, M, q, x: horn.swap_cameras(v, _rotation(q)),
+    "rays_from_pixels": lambda E, v, w, L, M, q, x: horn.rays_from_pixels(L[:, :2], _K),
+    "pixels_from_rays": lambda E, v, w, L, M, q, x: horn.pixels_from_rays(L, _K),
+    "fundamental_from_essential": lambda E, v, w, L, M, q, x: horn.fundamental_from_essential(E, _K),
+    "essential_from_fundamental": lambda E, v, w, L, M, q, x: horn.essential_from_fundamental(E, _K),
+    "random_rotation": lambda E, v, w, L, M, q, x: horn.random_rotation(int(abs(x)) % 2**32 if np.isfinite(x) else 0, size=2),
+    "random_essential": lambda E, v, w, L, M, q, x: horn.random_essential(int(abs(x)) % 2**32 if np.isfinite(x) else 0, size=2),
+    "synthetic_scene": lambda E, v, w, L, M, q, x: horn.synthetic_scene(0, 8, b=v, R=_rotation(q)),
+    "rotation_from_quaternion": lambda E, v, w, L, M, q, x: horn.rotation_from_quaternion(q),
+    "rotation_error": lambda E, v, w, L, M, q, x: horn.rotation_error(_rotation(q), _rotation(np.roll(q, 1))),
+    "baseline_error": lambda E, v, w, L, M, q, x: horn.baseline_error(v, w),
+}
+
+
+def test_the_fuzz_calls_every_public_function():
+    import inspect
+    public = {name for name in horn.__all__ if inspect.isfunction(getattr(horn, name))}
+    assert set(FUZZ) == public, f"not fuzzed: {sorted(public - set(FUZZ))}; not public: {sorted(set(FUZZ) - public)}"
+
+
+_any = st.one_of(st.floats(allow_nan=False, allow_infinity=False), st.sampled_from([0.0, np.nan, np.inf, 1e-310, 1.7e308]))
+_tame = st.floats(-10.0, 10.0, allow_nan=False)
+#: Ray sets: of any entries, or a synthetic scene's rays moved by drawn amounts and lengthened by drawn factors.
+_rays = st.one_of(arrays(np.float64, (8, 3), elements=_any),
+                  st.tuples(st.integers(0, 50), arrays(np.float64, (2, 8, 3), elements=st.floats(-1e-2, 1e-2)),
+                            st.sampled_from([1.0, 1e-150, 1e150])).map(
+                      lambda a: tuple(x + d for x, d in zip(horn.synthetic_scene(a[0], 8)[1:3], a[1] * a[2]))))
+
+
+@pytest.mark.parametrize("name", sorted(FUZZ))
+@given(E=wild, v=arrays(np.float64, 3, elements=st.one_of(_any, _tame)), w=arrays(np.float64, 3, elements=_tame),
+       rays=_rays, q=arrays(np.float64, 4, elements=st.one_of(_tame, _any)), x=st.one_of(_tame, _any))
+def test_every_public_function_gives_a_finite_result_or_a_value_error_never_a_warning_and_keeps_its_input(
+        name, E, v, w, rays, q, x):
+    L, M = rays if isinstance(rays, tuple) else (rays, rays[::-1].copy())
+    args = (E, v, w, L, M, q, x)
+    before = [np.array(a, copy=True) for a in args]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            out = FUZZ[name](*args)
+        except ValueError:
+            out = None
+    event("refused" if out is None else "returned")
+    for a, b in zip(args, before):
+        assert np.array_equal(np.asarray(a), b, equal_nan=True), f"{name} changed its input"
+    if out is None:
+        return
+    valid = getattr(out, "valid", None)
+    for part in (out if isinstance(out, tuple) else (out,)):
+        part = np.asarray(part)
+        if part.dtype.kind == "f":
+            if valid is not None and part.shape[:np.ndim(valid)] == np.shape(valid):
+                part = part[np.asarray(valid)]
+            assert np.isfinite(part).all(), f"{name} returned {part}"
