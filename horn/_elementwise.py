@@ -3,11 +3,62 @@
 Never through ``matmul`` or a reduction, so each member of a stack is computed by the same
 sequence of floating-point operations as it would be on its own.  The cross product, the
 column cross products, the determinant and the sign rule are those of :mod:`horn._kernel`,
-applied to the components.
+applied to the components, either on float64 arrays or on :class:`Wide` numbers, whose exponent
+has no bounds.
 """
 import numpy as np
 
 from . import _kernel
+
+
+class Wide:
+    """Numbers held as a mantissa in [1/2, 1) and an integer exponent of their own, with ``*``, ``+`` and ``-``.
+
+    Each operation rounds its mantissa exactly as float64 rounds the same operation, and then moves
+    the exponent into the exponent array, so nothing overflows or underflows on the way: a formula
+    of the kernel evaluated on Wide numbers gives bit for bit what float64 arithmetic with an
+    unbounded exponent range gives.  (In a sum, a term below 2^-1074 of the other is dropped, as
+    that arithmetic rounds it away too.)  Zero has the exponent ``ZERO``, below any other.
+    """
+
+    ZERO = -(1 << 20)
+    __slots__ = ("m", "e")
+
+    def __init__(self, m, e):
+        self.m, self.e = m, e
+
+    @classmethod
+    def of(cls, x):
+        """``x`` (finite float64) as Wide numbers; a tuple of arrays as a tuple of Wide numbers."""
+        if isinstance(x, tuple):
+            return tuple(cls.of(c) for c in x)
+        return cls.normal(*np.frexp(x))
+
+    @classmethod
+    def normal(cls, m, e):
+        """The Wide numbers ``m 2^e``, the mantissa brought back into [1/2, 1)."""
+        m, k = np.frexp(m)
+        return cls(m, np.where(m == 0, cls.ZERO, np.asarray(e, dtype=np.int64) + k))
+
+    def __mul__(self, other):
+        return Wide.normal(self.m * other.m, self.e + other.e)
+
+    def _aligned(self, other):
+        top = np.maximum(self.e, other.e)
+        return np.ldexp(self.m, self.e - top), np.ldexp(other.m, other.e - top), top
+
+    def __add__(self, other):
+        a, b, top = self._aligned(other)
+        return Wide.normal(a + b, top)
+
+    def __sub__(self, other):
+        a, b, top = self._aligned(other)
+        return Wide.normal(a - b, top)
+
+
+def wide_entries(A):
+    """The nine entries of (..., 3, 3) matrices as :class:`Wide` numbers, in the layout of :mod:`horn._kernel`."""
+    return [Wide.of(x) for x in entries(A)]
 
 
 def components(v):

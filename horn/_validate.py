@@ -9,12 +9,14 @@ cannot hold) are written as boolean masks, so that a caller that asked for per-m
 Numbers are scaled by powers of two only, which is exact while no scaled number is subnormal.
 So a scaled formula gives bit for bit what the unscaled one would give with an unbounded
 exponent range, except where a scaled intermediate result falls below 2^-1022: it is then
-rounded to a multiple of 2^-1074, an absolute error of at most 2^-1075 where the largest scaled
-entry is about 1, which is below the rounding of every term of that size.  Scaling a whole
-matrix by its largest entry can therefore lose a product of entries far smaller than the
-largest, as in ``det(diag(1e150, 1e-150, 1))``; the determinant and the column cross products
-scale each column on its own instead, and their tests bound the error against exact rational
-arithmetic for columns of any size.
+rounded to a multiple of 2^-1074.  Where a member is scaled as a whole, by its largest entry,
+that can lose a product of entries far smaller than the largest, and with it a result that is
+itself far smaller than the largest entry's square or cube: the error bound of such a result
+is absolute, of the order of 2^-1074 times the scale.  The determinant, the column cross
+products and the coplanarity residual, whose results can be that small and still matter, are
+formed instead on numbers with an exponent of their own (``horn._elementwise.Wide``), which
+gives what the unbounded exponent range gives, rounded into float64's range at the end; their
+tests check that against exact rational arithmetic.
 """
 import math
 import numbers
@@ -192,6 +194,28 @@ def unit(a):
     return a / np.sqrt(ew.dot(a, a))[..., None]
 
 
+def length(a):
+    """The lengths of (..., 3) vectors, with no over- or underflow in the squares: exact scaling by a
+    power of two first, so that a vector of length 1e-200 has length 1e-200, not 0."""
+    a, e = scaled(a, (-1,))
+    return np.ldexp(np.sqrt(ew.dot(a, a)), e[..., 0])
+
+
+def first(values, bad):
+    """The value of the first bad member (the one :func:`at` names), as a float; 0.0 when none is bad."""
+    values = np.broadcast_to(values, np.shape(bad))
+    return float(values[bad][0]) if np.any(bad) else 0.0
+
+
+def stacks(*named):
+    """The broadcast of the stack shapes ``(name, shape)``; a ValueError names the arguments if they do not broadcast."""
+    try:
+        return np.broadcast_shapes(*(shape for _, shape in named))
+    except ValueError:
+        listed = ", ".join(f"{name} {tuple(shape)}" for name, shape in named)
+        raise ValueError(f"the stack shapes of {listed} do not broadcast") from None
+
+
 def unscaled(a, e, name, axes):
     """``a * 2**e``; raises where the result is too large for float64 (``axes``: those of one member)."""
     with np.errstate(over="ignore"):
@@ -238,7 +262,7 @@ def essential_problem(det, rank_one, lead, tol):
     """The per-member problem of a matrix that is not essential within ``tol`` (NaN counts as not)."""
     worst = np.maximum(np.reshape(det, lead), np.reshape(rank_one, lead))
     bad = ~(worst <= tol)
-    big = float(np.nanmax(np.where(bad, worst, -np.inf), initial=-np.inf)) if bad.any() else 0.0
+    big = first(worst, bad)
     return (bad, f"E is not an essential matrix within tol={tol:g}: scale-free residual {big:.3g}{{at}}; "
                  "project it onto the essential matrices first (horn.nearest_essential), raise tol, "
                  "or pass check=False to skip this test")
@@ -274,8 +298,7 @@ def rotations(R, name="R", tol=DEFAULT_TOL):
     Rs = np.where(big[..., None, None], np.eye(3), R)
     err = np.where(big, np.inf, np.abs(ew.matmul(Rs, ew.transpose(Rs)) - np.eye(3)).max(axis=(-2, -1)))
     bad = ~(err <= tol)
-    worst = float(err[bad].max()) if bad.any() else 0.0
-    require(bad, f"{name} is not orthonormal: |R R^T - I| = {worst:.3g} > tol={tol:g}{{at}}")
+    require(bad, f"{name} is not orthonormal: |R R^T - I| = {first(err, bad):.3g} > tol={tol:g}{{at}}")
     require(ew.det(Rs) <= 0, f"{name} has determinant -1, a reflection, not a rotation{{at}}")
     return R
 

@@ -11,6 +11,7 @@ and ``|e1|^2 + |e2|^2 + |e3|^2 = 2 (b . b)`` (eq 17) fixes the length (eq 18).
 import numpy as np
 
 from . import _elementwise as ew
+from . import _kernel
 from . import _validate as v
 
 
@@ -27,8 +28,9 @@ def column_crosses(E):
         Row 0 is ``e2 x e3``, row 1 is ``e3 x e1``, row 2 is ``e1 x e2``.  For
         ``E = B R`` row ``i`` equals ``(r_i . b) b`` (eqs 15-16).  This matrix
         is the adjugate of ``E``, the paper's ``Cofactors(E)`` of eq 19; see
-        :func:`horn.cofactors` for its transpose.  Computed on ``E`` with each
-        column scaled by its own power of two, so it is right wherever float64 can hold it.
+        :func:`horn.cofactors` for its transpose.  Computed on numbers with an exponent
+        of their own, so it is bit for bit what the formula gives in float64 arithmetic
+        with an unbounded exponent range, rounded into float64's range at the end.
 
     Raises
     ------
@@ -42,10 +44,10 @@ def column_crosses(E):
     >>> np.allclose(C, np.outer(R.T @ b, b))
     True
     """
-    E, e = v.scaled(v.matrices(E), (-2,))               # each column by its own power of two
-    pair = (e.sum(axis=-1, keepdims=True) - e)[..., 0, :, None]   # row i: the exponents of the other two columns
-    out = v.unscaled(ew.column_crosses(E), pair, "the column cross products", (-2, -1))
-    return out
+    crosses = _kernel.column_crosses(ew.wide_entries(v.matrices(E)))    # no product can over- or underflow
+    m = ew.matrix([x.m for c in crosses for x in c])
+    e = ew.matrix([x.e for c in crosses for x in c])
+    return v.unscaled(m, e, "a column cross product", (-2, -1))
 
 
 def baseline_from_columns(E, tol=v.DEFAULT_TOL, check=True):

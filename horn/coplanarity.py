@@ -10,6 +10,7 @@ product ``l . (b x R r) = 0`` (eq 3), that is ``l^T B R r = l^T E r = 0``
 import numpy as np
 
 from . import _elementwise as ew
+from . import _kernel
 from . import _validate as v
 
 
@@ -70,8 +71,8 @@ def unskew(B, tol=v.DEFAULT_TOL):
     big = np.abs(Bs).max(axis=(-2, -1))
     sym = np.abs(Bs + ew.transpose(Bs)).max(axis=(-2, -1)) / np.where(big > 0, big, 1.0)
     bad = ~(sym <= tol)
-    worst = float(sym[bad].max()) if bad.any() else 0.0
-    v.require(bad, f"B is not skew-symmetric within tol={tol:g}: |B + B^T| is {worst:.3g} of its largest entry{{at}}")
+    v.require(bad, f"B is not skew-symmetric within tol={tol:g}: |B + B^T| is {v.first(sym, bad):.3g} of its largest "
+                   "entry{at}")
     A = 0.5 * B - 0.5 * ew.transpose(B)
     return np.stack([A[..., 2, 1], A[..., 0, 2], A[..., 1, 0]], -1)
 
@@ -135,8 +136,9 @@ def coplanarity_residual(l, r, b, R):
     Returns
     -------
     residual : ndarray, shape (...)
-        Each vector is scaled by a power of two before the products are formed, so the
-        result is right wherever float64 can hold it, whatever the scale of the inputs.
+        The products are formed on numbers with an exponent of their own, so the result is
+        bit for bit what the formula gives in float64 arithmetic with an unbounded exponent
+        range, rounded into float64's range at the end, whatever the scale of the inputs.
 
     Raises
     ------
@@ -153,8 +155,8 @@ def coplanarity_residual(l, r, b, R):
     >>> float(coplanarity_residual(P, P - b + [0, 0.1, 0], b, np.eye(3)))  # a ray off the plane
     0.5
     """
-    (l, el), (r, er), (b, eb) = (v.scaled(v.vectors(a, n), (-1,)) for a, n in ((l, "l"), (r, "r"), (b, "b")))
-    R, eR = v.scaled(v.matrices(R, "R"), (-2, -1))
-    value = ew.dot(l, ew.cross(b, ew.matvec(R, r)))
-    out = v.unscaled(value, (el + er + eb)[..., 0] + eR[..., 0, 0], "the coplanarity residual", ())
-    return out
+    l, r, b = (ew.Wide.of(ew.components(v.vectors(a, n))) for a, n in ((l, "l"), (r, "r"), (b, "b")))
+    R = ew.wide_entries(v.matrices(R, "R"))
+    rp = [_kernel.dot(R[3 * i:3 * i + 3], r) for i in range(3)]     # no product can over- or underflow
+    value = _kernel.dot(l, _kernel.cross(b, rp))
+    return v.unscaled(value.m, value.e, "the coplanarity residual", ())

@@ -135,9 +135,11 @@ def critical_surface_points(b1, R1, b2, R2, directions):
     Raises
     ------
     ValueError
-        Where a ray is tangent to the quadric's cone at the left centre (``d^T M d = 0``, to
-        ``1e-12`` of ``|M| |d|^2``): it meets the surface only at the camera centre.  For a zero
-        ``b2``.
+        Where a ray meets the surface only at the left centre: along ``P = s d`` the quadric is
+        ``s^2 d^T M d - s d^T M b1 = 0``, so ``s = 0`` is the only root when ``d^T M d = 0`` (the
+        ray lies on the cone of such directions) or when ``d^T M b1 = 0`` (the ray touches the
+        surface at the centre), each to ``1e-12`` of ``|M| |d|^2`` and ``|M| |d| |b1|``.  For a zero
+        ``b1`` or ``b2``.
 
     Examples
     --------
@@ -147,7 +149,7 @@ def critical_surface_points(b1, R1, b2, R2, directions):
     >>> bool(abs(l[0] @ essential(b2, R2) @ r[0]) < 1e-12)
     True
     """
-    b1 = v.vectors(b1, "b1")
+    b1 = v.vectors(b1, "b1", nonzero="the two camera centres coincide, so no ray meets the surface elsewhere")
     b2 = v.vectors(b2, "b2", nonzero="a zero baseline makes E2 zero, which every ray pair satisfies")
     R1, R2 = v.rotations(R1, "R1"), v.rotations(R2, "R2")
     d = v.unit(v.ray_sets(directions, "directions"))
@@ -155,6 +157,7 @@ def critical_surface_points(b1, R1, b2, R2, directions):
     b1s, e1 = v.scaled(b1, (-1,))                                   # P is proportional to b1
     num = ew.dot(d, ew.matvec(M, b1s))
     den = ew.dot(d, ew.matvec(M[..., None, :, :], d))
-    v.require(~(np.abs(den) > 1e-12), "a direction meets the critical surface only at the camera "
-                                      "centre{at}: d^T M d = 0 (to 1e-12 of |M| |d|^2)")
+    v.require(~(np.abs(den) > 1e-12) | ~(np.abs(num) > 1e-12 * np.max(np.abs(b1s), axis=-1)),
+              "a direction meets the critical surface only at the camera centre{at}: d^T M d = 0 or d^T M b1 = 0 "
+              "(to 1e-12 of |M| |d|^2 and |M| |d| |b1|)")
     return v.unscaled((num / den)[..., None] * d, e1[..., None, :], "a point of the critical surface", (-1,))

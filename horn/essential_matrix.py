@@ -32,9 +32,11 @@ def det(E):
     result, exact zeros included, is the same bit for bit on every machine.
     ``np.linalg.det`` is LAPACK's LU factorization instead, whose operations depend on the
     machine's BLAS kernel: on a singular matrix the two give different rounding noise, and
-    whether it is exactly zero differs from one machine to the next.  Each column is first
-    scaled by its own power of two, which is exact, so that entries of very different sizes in
-    different columns (``diag(1e150, 1e-150, 1)``) do not underflow in the products.
+    whether it is exactly zero differs from one machine to the next.  The products are formed on
+    numbers with an exponent of their own (``horn._elementwise.Wide``), so the result is bit for bit
+    what the same formula gives in float64 arithmetic with an unbounded exponent range, rounded into
+    float64's range at the end: entries of any sizes (``diag(1e150, 1e-150, 1)``) lose nothing to
+    underflow or overflow on the way.
 
     Parameters
     ----------
@@ -56,9 +58,8 @@ def det(E):
     >>> float(det(essential([1, 2, 3], np.eye(3))))  # integer entries: exactly 0
     0.0
     """
-    E, e = v.scaled(v.matrices(E), (-2,))               # each column by its own power of two
-    out = v.unscaled(ew.det(E), e.sum(axis=-1)[..., 0], "det E", ())
-    return out
+    d = _kernel.det(ew.wide_entries(v.matrices(E)))     # no product can over- or underflow
+    return v.unscaled(d.m, d.e, "det E", ())
 
 
 def essential_residual(E):

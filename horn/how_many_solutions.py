@@ -25,12 +25,16 @@ class Depths(NamedTuple):
 
 
 def _terms(l, r, b, R):
-    """Eq 1 on scaled vectors: ``l``, ``R r``, ``b`` each scaled by a power of two, their exponents,
-    ``n = l x R r`` and the numerators of alpha and beta (whose signs are those of alpha and beta)."""
+    """Eq 1 on scaled vectors: ``l``, ``R r``, ``b`` and ``n = l x R r`` each scaled by a power of two; the
+    exponents of ``l`` and ``r`` and that of ``b`` less that of ``n``, so that ``alpha`` is the ratio below
+    times 2^(eb - el); then ``|n|^2`` and the numerators of alpha and beta (whose signs are those of alpha
+    and beta).  Scaling ``n`` keeps ``|n|^2`` from underflowing: a pair with a parallax of 1e-200 is not
+    taken for one with none."""
     (ln, el), (rn, er), (bn, eb) = v.scaled(l, (-1,)), v.scaled(r, (-1,)), v.scaled(b, (-1,))
     rn = ew.matvec(R, rn)
-    n = ew.cross(ln, rn)
-    return el[..., 0], er[..., 0], eb[..., 0], ew.dot(n, n), ew.dot(ew.cross(bn, rn), n), ew.dot(ew.cross(bn, ln), n)
+    n, en = v.scaled(ew.cross(ln, rn), (-1,))
+    return el[..., 0], er[..., 0], eb[..., 0] - en[..., 0], ew.dot(n, n), ew.dot(ew.cross(bn, rn), n), \
+        ew.dot(ew.cross(bn, ln), n)
 
 
 def _in_front(l, r, b, R):
@@ -117,6 +121,7 @@ def in_front(l, r, b, R):
     l = v.vectors(l, "l", nonzero="a zero ray has no direction")
     r = v.vectors(r, "r", nonzero="a zero ray has no direction")
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    v.stacks(("l", l.shape[:-1]), ("r", r.shape[:-1]), ("b", b.shape[:-1]), ("R", R.shape[:-2]))
     return _in_front(l, r, b, R)
 
 

@@ -15,7 +15,7 @@ import numpy as np
 from . import _elementwise as ew
 from . import _validate as v
 from .how_many_solutions import count_positive, in_front
-from .noisy_essential import eight_point, nearest_essential
+from .noisy_essential import eight_point, nearest_essential, nearest_rotation
 from .scene import rotation_from_quaternion
 from .solutions import four_solutions
 
@@ -55,6 +55,11 @@ def _coplanarity(l, r, b, R):
     return t, np.broadcast_to(c, shape), d, rp
 
 
+def _pose_stacks(l, r, b, R):
+    """The stack shape of ray sets and poses, or a ValueError that names them."""
+    return v.stacks(("l", l.shape[:-2]), ("r", r.shape[:-2]), ("b", b.shape[:-1]), ("R", R.shape[:-2]))
+
+
 def coplanarity_terms(l, r, b, R):
     """The residuals ``t = l . (b x r')`` and their derivatives in ``b`` and in a rotation step.
 
@@ -86,6 +91,7 @@ def coplanarity_terms(l, r, b, R):
     """
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    _pose_stacks(l, r, b, R)
     with np.errstate(over="ignore", invalid="ignore"):
         out = _coplanarity(l, r, b, R)[:3]
     return _finite(out, "the coplanarity terms")
@@ -187,6 +193,7 @@ def variance_terms(l, r, b, R):
     """
     l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    _pose_stacks(l, r, b, R)
     with np.errstate(over="ignore", invalid="ignore"):
         t, c, d, rp = _coplanarity(l, r, b, R)
         out = _variance(l, rp, b[..., None, :], t, c, d)
@@ -355,9 +362,12 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
     both cameras.  When several tie for the most, as they can with few noisy pairs, the fit is
     run from each.  The cost is the same at four poses, ``(+-b, R)`` and ``(+-b, F R)`` with
     ``F = 2 b b^T - I`` (the twist of eq 28), so each fit ends at the one of the four that puts the
-    most pairs in front; the fit kept is the one with the most pairs in front, and of those the
-    lowest cost.  ``start`` and ``in_front`` in the result say which start it kept and how many
-    pairs it puts in front.  The minimum found is a local one: with few noisy pairs it can put
+    most pairs in front.  The four solutions of the start are such a four, so the fits from tied
+    starts nearly always end at the same pose; fitting from each guards against the rare start that
+    falls into another basin.  The fit kept is the one with the most pairs in front, then the lowest
+    cost, costs within 1e-9 of each other counting as equal, then the first start in the order of
+    :func:`horn.four_solutions`.  ``start`` and ``in_front`` in the result say which start it kept
+    and how many pairs it puts in front.  The minimum found is a local one: with few noisy pairs it can put
     some points behind a camera, and a start from the truth can reach a lower cost.
 
     Parameters
@@ -365,7 +375,8 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
     l, r : array_like, shape (..., n, 3)
         ``n >= 5`` ray pairs (``n >= 8`` without a start): left in left coordinates, right in right ones.
     b0, R0 : array_like, optional
-        A start, shapes (..., 3) and (..., 3, 3); both or neither.  The stack shapes of the rays
+        A start, shapes (..., 3) and (..., 3, 3); both or neither.  ``R0`` must be a rotation within
+        1e-8; the fit starts from the rotation nearest to it, so that its result is one to rounding.  The stack shapes of the rays
         and of the start broadcast, so that several starts can be fitted to one set of rays.
         The start's sign matters: a fit from a given start stays on its side of the four poses of
         equal cost.
@@ -422,12 +433,8 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         b, R, tried = _starts(l, r)
     else:
         b0 = v.unit(v.vectors(b0, "b0", nonzero="a zero baseline has no direction"))
-        R0 = v.rotations(R0, "R0")
-        try:
-            lead = np.broadcast_shapes(l.shape[:-2], b0.shape[:-1], R0.shape[:-2])
-        except ValueError:
-            raise ValueError(f"the stack shapes of the rays {l.shape[:-2]}, of b0 {b0.shape[:-1]} and of R0 "
-                             f"{R0.shape[:-2]} do not broadcast") from None
+        R0 = nearest_rotation(v.rotations(R0, "R0"))      # a rotation within 1e-8 becomes one to rounding
+        lead = v.stacks(("the rays", l.shape[:-2]), ("b0", b0.shape[:-1]), ("R0", R0.shape[:-2]))
         b, R = np.broadcast_to(b0, lead + (3,))[..., None, :], np.broadcast_to(R0, lead + (3, 3))[..., None, :, :]
         tried = np.ones(lead + (1,), dtype=bool)
     k = tried.shape[-1]
@@ -442,7 +449,15 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
     rho = _terms(lf, rf, bf, Rf, weights, jacobian=False)[0]
     front = in_front(lf, rf, bf[:, None, :], Rf[:, None, :, :]).sum(axis=-1)
     # Per member, the best fit: converged, the most pairs in front, then the lowest cost, then the first.
-    rank = np.lexsort((which, np.sum(rho * rho, axis=-1), -front, status != 0, member))
+    cost = np.sum(rho * rho, axis=-1)
+    ok = (status == 0)
+    most = np.full(member.max() + 1 if member.size else 0, -1)
+    np.maximum.at(most, member[ok], front[ok])
+    lowest = np.full(most.shape, np.inf)
+    top = ok & (front == most[member])
+    np.minimum.at(lowest, member[top], cost[top])
+    higher = ~(cost <= lowest[member] * (1 + 1e-9))        # costs within 1e-9 of each other count as equal
+    rank = np.lexsort((which, higher, -front, ~ok, member))
     first = rank[np.r_[True, member[rank][1:] != member[rank][:-1]]]
     failed = status[first] != 0
     if failed.any():

@@ -101,8 +101,7 @@ def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
         bn = np.ldexp(bs, np.where(long[..., None], 0, k))
         gap = np.where(long, np.inf, _kernel.rank_one_residual(_kernel.gram(ew.entries(En)), ew.components(bn)))
         bad = ~(gap <= tol)
-        worst = float(np.max(gap[bad])) if bad.any() else 0.0
-        v.require(bad, f"b is not a baseline of E: b b^T differs from 1/2 Tr(E E^T) I - E E^T by {worst:.3g} "
+        v.require(bad, f"b is not a baseline of E: b b^T differs from 1/2 Tr(E E^T) I - E E^T by {v.first(gap, bad):.3g} "
                        f"(scale-free), over tol={tol:g}{{at}}")
     k = k[..., None]                      # R = (C 2^-k - Bs E) 2^-k / (bs . bs): no b . b to overflow
     with np.errstate(all="ignore"):

@@ -194,8 +194,10 @@ def rotation_error(R, R_true):
     """The angle of the rotation ``R R_true^T``, in radians: how far the rotation ``R`` is from ``R_true``.
 
     With ``Q = R R_true^T``, ``2 cos(angle) = Tr Q - 1`` and ``2 sin(angle) = |q|``, ``q`` the vector
-    of ``Q - Q^T`` (:func:`horn.unskew`); the angle is ``atan2(|q|, Tr Q - 1)``, accurate to
-    rounding at every angle, where ``arccos((Tr Q - 1) / 2)`` loses half the digits near 0.
+    of ``Q - Q^T`` (:func:`horn.unskew`); the angle is ``atan2(|q|, Tr Q - 1)``.  Its error is that of
+    rounding in ``Q``, a few times 1e-16 radians at every angle, where ``arccos((Tr Q - 1) / 2)`` is off by
+    up to 1e-8 near 0; ``|q|`` is formed without underflow, so an angle of 1e-200 between a rotation and
+    the identity comes out as 1e-200.
 
     Parameters
     ----------
@@ -215,15 +217,18 @@ def rotation_error(R, R_true):
     True
     """
     R, R_true = v.rotations(R, "R"), v.rotations(R_true, "R_true")
+    v.stacks(("R", R.shape[:-2]), ("R_true", R_true.shape[:-2]))
     Q = ew.matmul(R, ew.transpose(R_true))
     q = ew.vector((Q[..., 2, 1] - Q[..., 1, 2], Q[..., 0, 2] - Q[..., 2, 0], Q[..., 1, 0] - Q[..., 0, 1]))
-    return np.arctan2(np.sqrt(ew.dot(q, q)), ew.trace(Q) - 1.0)
+    return np.arctan2(v.length(q), ew.trace(Q) - 1.0)
 
 
 def baseline_error(b, b_true):
     """The angle between the directions of two baselines, in radians; their lengths do not matter.
 
-    It is ``atan2(|u x w|, u . w)`` for the unit vectors ``u`` and ``w``, accurate at every angle.
+    It is ``atan2(|u x w|, u . w)`` for the unit vectors ``u`` and ``w``: its error is a few times 1e-16
+    radians at every angle, and ``|u x w|`` is formed without underflow, so small angles keep their
+    relative accuracy too (1e-200 stays 1e-200).
     The sign counts: ``-b_true`` is ``pi`` from ``b_true``.
 
     Parameters
@@ -245,5 +250,5 @@ def baseline_error(b, b_true):
     """
     u = v.unit(v.vectors(b, "b", nonzero="a zero baseline has no direction"))
     w = v.unit(v.vectors(b_true, "b_true", nonzero="a zero baseline has no direction"))
-    n = ew.cross(u, w)
-    return np.arctan2(np.sqrt(ew.dot(n, n)), ew.dot(u, w))
+    v.stacks(("b", u.shape[:-1]), ("b_true", w.shape[:-1]))
+    return np.arctan2(v.length(ew.cross(u, w)), ew.dot(u, w))

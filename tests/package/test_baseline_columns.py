@@ -53,23 +53,23 @@ def test_column_crosses_of_huge_entries_are_not_nan():
         horn.column_crosses(1e200 * M)
 
 
-def test_column_crosses_do_not_underflow_where_the_columns_differ_in_size():
+def test_column_crosses_do_not_underflow_where_entries_differ_in_size():
     assert np.array_equal(horn.column_crosses(np.diag([1e200, 1e-200, 1.0])), np.diag([1e-200, 1e200, 1.0]))
     assert np.array_equal(horn.cofactors(np.diag([1e200, 1e-200, 1.0])), np.diag([1e-200, 1e200, 1.0]))
+    E = np.array([[1.0, 1e100, 1e100], [0, 1e-100, 0], [0, 0, 1e-100]])
+    assert np.array_equal(horn.column_crosses(E)[0], [1e-200, -1.0, -1.0])
 
 
 @given(arrays(np.float64, (3, 3), elements=st.floats(-1.0, 1.0, allow_nan=False)),
-       arrays(np.int64, 3, elements=st.integers(-200, 100)))
-def test_column_crosses_are_as_accurate_as_exact_range_arithmetic_for_columns_of_any_size(M, k):
+       arrays(np.int64, (3, 3), elements=st.integers(-200, 100)))
+def test_column_crosses_are_as_accurate_as_arithmetic_with_an_unbounded_exponent_for_entries_of_any_size(M, k):
     from fractions import Fraction as F
     E = M * 10.0 ** k.astype(float)
     got = horn.column_crosses(E)
     e = [[F(float(x)) for x in row] for row in E]
     col = lambda j: [e[i][j] for i in range(3)]
-    exps = np.frexp(np.abs(E).max(axis=0))[1]
     for i, (p, q) in enumerate(((1, 2), (2, 0), (0, 1))):
         u, w = col(p), col(q)
         for j, (a, b) in enumerate(((1, 2), (2, 0), (0, 1))):
             exact, size = u[a] * w[b] - u[b] * w[a], abs(u[a] * w[b]) + abs(u[b] * w[a])
-            bound = F(2) ** -52 * size + F(2) ** (int(exps[p] + exps[q]) - 1072) + F(2) ** -1074
-            assert abs(F(float(got[i, j])) - exact) <= bound
+            assert abs(F(float(got[i, j])) - exact) <= F(2) ** -52 * size + F(2) ** -1074

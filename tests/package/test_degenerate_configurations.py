@@ -132,3 +132,13 @@ def test_critical_surface_points_scale_with_the_first_baseline(length):
     d = np.array([[0.1, 0.2, 1.0]])
     P = horn.critical_surface_points(b1, R1, b2, R2, d)
     assert np.allclose(horn.critical_surface_points(length * b1, R1, b2, R2, d), length * P, rtol=1e-14, atol=0)
+
+
+def test_a_direction_that_touches_the_surface_at_the_centre_and_a_zero_b1_are_refused():
+    b1, R1, b2, R2 = np.array([1.0, 0, 0]), np.eye(3), np.array([1.0, 0.1, 0]), horn.rodrigues([0, 1, 0], 0.1)
+    M = horn.essential(b2 / np.linalg.norm(b2), R2) @ R1.T
+    touching = np.cross(M @ b1, [0.3, 0.2, 1.0])              # d^T M b1 = 0
+    with pytest.raises(ValueError, match="only at the camera centre"):
+        horn.critical_surface_points(b1, R1, b2, R2, touching[None])
+    with pytest.raises(ValueError, match="b1 is zero"):
+        horn.critical_surface_points(np.zeros(3), R1, b2, R2, [[0.1, 0.2, 1.0]])

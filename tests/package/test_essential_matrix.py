@@ -88,10 +88,10 @@ def test_is_essential_is_what_decompose_accepts(b, R, eps):
         assert accepted == bool(horn.is_essential(E, tol=tol))
 
 
-#: Matrices whose columns have magnitudes of their own, from 1e-200 to 1e100.
-spread_columns = st.tuples(*[st.tuples(unit, st.integers(-200, 100)) for unit in
-                             [arrays(np.float64, 3, elements=st.floats(-1.0, 1.0, allow_nan=False))] * 3]).map(
-    lambda cols: np.stack([c * 10.0 ** k for c, k in cols], axis=-1))
+#: Matrices whose entries have magnitudes of their own, from 1e-200 to 1e100.
+spread_entries = st.tuples(arrays(np.float64, (3, 3), elements=st.floats(-1.0, 1.0, allow_nan=False)),
+                           arrays(np.int64, (3, 3), elements=st.integers(-200, 100))).map(
+    lambda mk: mk[0] * 10.0 ** mk[1].astype(float))
 
 
 def _exact_det(E):
@@ -102,20 +102,20 @@ def _exact_det(E):
     return sum(terms), sum(abs(t) for t in terms)
 
 
-def test_det_does_not_underflow_where_the_columns_differ_in_size():
+def test_det_does_not_underflow_where_entries_differ_in_size():
     assert horn.det(np.diag([1e150, 1e-150, 1.0])) == 1.0
     assert horn.det(np.diag([1e-300, 1e300, 1.0])) == 1.0
+    assert horn.det([[1.0, 1e100, 1e100], [0, 1e-100, 0], [0, 0, 1e-100]]) == 1e-200     # small entries in a big column
 
 
-@given(spread_columns)
-def test_det_is_as_accurate_as_exact_range_arithmetic_for_columns_of_any_size(E):
-    """The error is a few units of rounding of the largest term, plus underflow below 2^-1074 of the columns' scale."""
+@given(spread_entries)
+def test_det_is_as_accurate_as_arithmetic_with_an_unbounded_exponent_for_entries_of_any_size(E):
+    """A few units of rounding of the terms' sum of magnitudes, and the final rounding into float64's range."""
     from fractions import Fraction as F
     exact, size = _exact_det(E)
-    scale = F(2) ** int(sum(np.frexp(np.abs(E).max(axis=0))[1]))
     try:
         got = horn.det(E)
     except ValueError as err:
         assert "too large for float64" in str(err) and abs(exact) > F(1.7e308)
         return
-    assert abs(F(float(got)) - exact) <= F(2) ** -50 * size + F(2) ** -1070 * scale + F(2) ** -1074
+    assert abs(F(float(got)) - exact) <= F(2) ** -50 * size + F(2) ** -1074

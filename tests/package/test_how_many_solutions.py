@@ -154,3 +154,18 @@ def test_positive_solution_per_member():
     assert np.array_equal(got.b[keep], b) and np.array_equal(got.R[keep], R)
     with pytest.raises(ValueError, match=r"\(first at stack index \(1,\)\)"):
         horn.positive_solution(E[:3], l[:3], r[:3])
+
+
+@pytest.mark.parametrize("parallax", [1e-160, 1e-170, 1e-250])
+def test_a_pair_with_tiny_parallax_is_in_front_with_its_depths(parallax):
+    """|l x r'|^2 would underflow below parallax 1e-162; the depths 1 / parallax are in float64's range."""
+    l, r, b = [0.0, 0.0, 1.0], [parallax, 0.0, 1.0], [-1.0, 0.0, 0.0]
+    assert horn.in_front(l, r, b, np.eye(3)) and horn.is_positive([l], [r], b, np.eye(3))
+    d = horn.depths(l, r, b, np.eye(3))
+    assert d.alpha == pytest.approx(1 / parallax, rel=1e-15) and d.beta == pytest.approx(1 / parallax, rel=1e-15)
+
+
+def test_in_front_names_the_arguments_whose_stacks_do_not_broadcast():
+    s = horn.synthetic_scene(0, 5)
+    with pytest.raises(ValueError, match=r"stack shapes of l \(5,\), r \(5,\), b \(2,\), R \(\) do not broadcast"):
+        horn.in_front(s.l, s.r, np.stack([s.b] * 2), s.R)

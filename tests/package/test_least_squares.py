@@ -254,7 +254,7 @@ def test_several_starts_for_one_set_of_rays_broadcast():
     for k in range(2):
         one = horn.relative_orientation(l, r, b0=starts[k], R0=s.R)
         assert np.array_equal(one.b, fit.b[k]) and np.array_equal(one.R, fit.R[k])
-    with pytest.raises(ValueError, match=r"stack shapes of the rays \(3,\), of b0 \(2,\)"):
+    with pytest.raises(ValueError, match=r"stack shapes of the rays \(3,\), b0 \(2,\)"):
         horn.relative_orientation(np.stack([l] * 3), np.stack([r] * 3), b0=starts, R0=s.R)
 
 
@@ -266,3 +266,9 @@ def test_coplanarity_terms_broadcast_every_output_over_poses_and_rays():
     assert t.shape == (4, 6) and c.shape == (4, 6, 3) and d.shape == (4, 6, 3)
     D, gb, gw = horn.variance_terms(s.l, s.r, b, R)
     assert D.shape == (4, 6) and gb.shape == (4, 6, 3) and gw.shape == (4, 6, 3)
+
+
+def test_a_start_rotation_within_tolerance_still_gives_a_rotation_to_rounding():
+    s, l, r = _noisy(15, 20)
+    fit = horn.relative_orientation(l, r, b0=s.b, R0=s.R * (1 + 4.9e-9))     # accepted: within 1e-8
+    assert np.abs(fit.R @ fit.R.T - np.eye(3)).max() < 1e-14 and abs(np.linalg.det(fit.R) - 1) < 1e-14

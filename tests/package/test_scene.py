@@ -47,3 +47,19 @@ def test_baseline_error_counts_the_sign_and_refuses_a_zero_baseline():
     assert horn.baseline_error(np.eye(3), [1.0, 0, 0]).tolist() == [0.0, np.pi / 2, np.pi / 2]
     with pytest.raises(ValueError, match="b_true is zero"):
         horn.baseline_error([1.0, 0, 0], [0, 0, 0])
+
+
+def test_tiny_angles_keep_their_relative_accuracy():
+    """|q| and |u x w| are formed without underflow in their squares."""
+    R = np.array([[1.0, -1e-170, 0], [1e-170, 1.0, 0], [0, 0, 1.0]])
+    assert horn.rotation_error(R, np.eye(3)) == pytest.approx(1e-170, rel=1e-15, abs=0)
+    assert horn.baseline_error([1.0, 1e-170, 0], [1.0, 0, 0]) == pytest.approx(1e-170, rel=1e-15, abs=0)
+    assert horn.baseline_error([1.0, 1e-160, 0], [1.0, 0, 0]) == pytest.approx(1e-160, rel=1e-15, abs=0)
+
+
+def test_stacks_that_do_not_broadcast_are_named():
+    R = horn.random_rotation(0, size=(2, 3))
+    with pytest.raises(ValueError, match=r"stack shapes of R \(2, 3\), R_true \(5,\) do not broadcast"):
+        horn.rotation_error(R, horn.random_rotation(1, size=5))
+    with pytest.raises(ValueError, match=r"stack shapes of b \(2,\), b_true \(3,\) do not broadcast"):
+        horn.baseline_error(np.ones((2, 3)), np.ones((3, 3)))

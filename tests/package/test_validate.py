@@ -170,9 +170,11 @@ def test_cofactors_and_coplanarity_do_not_overflow_in_between():
     assert np.array_equal(horn.cofactors(np.full((3, 3), 1e200)), np.zeros((3, 3)))
     l, b, r = np.array([0, 0, 1.0]), np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
     assert horn.coplanarity_residual(1e-200 * l, 1e200 * r, 1e200 * b, np.eye(3)) == pytest.approx(1e200, rel=1e-15)
-    assert horn.coplanarity_residual(1e260 * l, 1e-200 * r, 1e-200 * b, np.eye(3)) == pytest.approx(1e-140, rel=1e-15)
+    assert horn.coplanarity_residual(1e260 * l, 1e-200 * r, 1e-200 * b, np.eye(3)) == pytest.approx(1e-140, rel=1e-15, abs=0)
     with pytest.raises(ValueError, match="too large for float64"):
         horn.coplanarity_residual(1e200 * l, 1e200 * r, b, np.eye(3))
+    # small components next to big ones in the same vector
+    assert horn.coplanarity_residual([1e100, 1e-100, 0], [1.0, 0, 0], [1e100, 0, 1e-100], np.eye(3)) == 1e-200
 
 
 def test_decompose_of_a_result_too_large_raises_and_names_the_member():
@@ -344,3 +346,18 @@ def test_every_public_function_gives_a_finite_result_or_a_value_error_never_a_wa
             if valid is not None and part.shape[:np.ndim(valid)] == np.shape(valid):
                 part = part[np.asarray(valid)]
             assert np.isfinite(part).all(), f"{name} returned {part}"
+
+
+def test_a_message_gives_the_value_of_the_member_it_names():
+    """The first bad member is named; the number shown is its own, not the worst of the stack."""
+    B = horn.skew([1.0, 2, 3])
+    B1, B2 = B.copy(), B.copy()
+    B1[0, 1] += 0.03
+    B2[0, 0] = 1.5
+    with pytest.raises(ValueError, match=r"is 0\.01 of its largest entry \(first at stack index \(0,\)\)"):
+        horn.unskew(np.stack([B1, B2]), tol=1e-3)
+    E = horn.essential([1.0, 2, 2], horn.rodrigues([0, 0, 1], 0.3))
+    one = horn.essential_residual(E + 1e-6)
+    with pytest.raises(ValueError, match=f"scale-free residual {max(one.det, one.rank_one):.3g} "
+                                         r"\(first at stack index \(1,\)\)"):
+        horn.decompose(np.stack([E, E + 1e-6, E + 0.1]))
