@@ -391,7 +391,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         Converged when the cosine of the angle between the residual vector and every column of
         the Jacobian is at most this: the cost is stationary to that precision.
     xtol : float
-        Converged when a step is at most this, in radians.
+        Converged when the largest component of a step is at most this, in radians.
 
     Returns
     -------
