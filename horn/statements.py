@@ -251,7 +251,7 @@ def establish(label, lhs, rhs):
 
     Looks the statement up, checks once that its hypotheses cover every denominator of its sides
     (:func:`horn.symbolic.covered`), checks that ``lhs`` and ``rhs`` are its two sides and that
-    it holds exactly (:func:`horn.symbolic.holds`), and records the label in :data:`ESTABLISHED`
+    it holds exactly (:func:`horn.symbolic.holds`), and records the label in ``ESTABLISHED``
     and, when the environment names one, in the file ``$HORN_PROOF_RECORD`` (one JSON line a
     statement).  Raises AssertionError, naming the statement, when any of this fails.
 

@@ -256,7 +256,7 @@ def covered(statement):
 def holds(statement, lhs, rhs):
     """Raise AssertionError, naming the statement, unless ``lhs`` and ``rhs`` are its two sides and it holds.
 
-    ``statement`` is a registered :class:`horn.statements.Statement`.  The two sides given must
+    ``statement`` is a registered ``Statement`` of ``horn.statements``.  The two sides given must
     be the registered ones, decided exactly under the statement's hypotheses (:func:`decide`), so
     that a proof cannot prove something else under the label.  An ``equal`` statement must then
     hold; for a ``distinct`` one its invariant must take values at ``lhs`` and ``rhs`` whose

@@ -89,7 +89,7 @@ def test_is_essential_is_what_decompose_accepts(b, R, eps):
 
 
 #: Matrices whose entries have magnitudes of their own, from 1e-200 to 1e100.
-spread_entries = st.tuples(arrays(np.float64, (3, 3), elements=st.floats(-1.0, 1.0, allow_nan=False)),
+_spread_entries = st.tuples(arrays(np.float64, (3, 3), elements=st.floats(-1.0, 1.0, allow_nan=False)),
                            arrays(np.int64, (3, 3), elements=st.integers(-200, 100))).map(
     lambda mk: mk[0] * 10.0 ** mk[1].astype(float))
 
@@ -108,7 +108,7 @@ def test_det_does_not_underflow_where_entries_differ_in_size():
     assert horn.det([[1.0, 1e100, 1e100], [0, 1e-100, 0], [0, 0, 1e-100]]) == 1e-200     # small entries in a big column
 
 
-@given(spread_entries)
+@given(_spread_entries)
 def test_det_is_as_accurate_as_arithmetic_with_an_unbounded_exponent_for_entries_of_any_size(E):
     """A few units of rounding of the terms' sum of magnitudes, and the final rounding into float64's range."""
     from fractions import Fraction as F

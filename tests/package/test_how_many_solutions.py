@@ -158,7 +158,7 @@ def test_positive_solution_per_member():
 
 @pytest.mark.parametrize("parallax", [1e-160, 1e-170, 1e-250])
 def test_a_pair_with_tiny_parallax_is_in_front_with_its_depths(parallax):
-    """|l x r'|^2 would underflow below parallax 1e-162; the depths 1 / parallax are in float64's range."""
+    """The squared length of l x r' would underflow below a parallax of 1e-162; the depths 1 / parallax are in range."""
     l, r, b = [0.0, 0.0, 1.0], [parallax, 0.0, 1.0], [-1.0, 0.0, 0.0]
     assert horn.in_front(l, r, b, np.eye(3)) and horn.is_positive([l], [r], b, np.eye(3))
     d = horn.depths(l, r, b, np.eye(3))

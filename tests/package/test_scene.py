@@ -6,10 +6,10 @@ from hypothesis import given, strategies as st
 import horn
 from conftest import baselines, rotations, scales
 
-angles = st.floats(0.0, np.pi, allow_nan=False)
+_angles = st.floats(0.0, np.pi, allow_nan=False)
 
 
-@given(baselines, angles, rotations)
+@given(baselines, _angles, rotations)
 def test_rotation_error_is_the_angle_of_the_rotation_between_the_two(axis, angle, R):
     """Accurate to rounding at every angle, 1e-12 as at pi."""
     got = horn.rotation_error(horn.rodrigues(axis, angle) @ R, R)
@@ -33,7 +33,7 @@ def test_rotation_error_broadcasts_and_refuses_a_matrix_that_is_not_a_rotation()
         horn.rotation_error(2 * np.eye(3), np.eye(3))
 
 
-@given(baselines, angles, scales, scales)
+@given(baselines, _angles, scales, scales)
 def test_baseline_error_is_the_angle_between_the_directions_whatever_their_lengths(b, angle, k1, k2):
     u = b / np.linalg.norm(b)
     w = np.cross(u, [0.6, 0.0, 0.8] if abs(u[1]) > 0.5 else [0.0, 1.0, 0.0])
@@ -50,7 +50,7 @@ def test_baseline_error_counts_the_sign_and_refuses_a_zero_baseline():
 
 
 def test_tiny_angles_keep_their_relative_accuracy():
-    """|q| and |u x w| are formed without underflow in their squares."""
+    """The lengths of q and of u x w are formed without underflow in their squares."""
     R = np.array([[1.0, -1e-170, 0], [1e-170, 1.0, 0], [0, 0, 1.0]])
     assert horn.rotation_error(R, np.eye(3)) == pytest.approx(1e-170, rel=1e-15, abs=0)
     assert horn.baseline_error([1.0, 1e-170, 0], [1.0, 0, 0]) == pytest.approx(1e-170, rel=1e-15, abs=0)

@@ -251,9 +251,9 @@ def _rotation(q):
 
 _K = [[1e3, 0, 320], [0, 1e3, 240], [0, 0, 1]]
 
-#: Every public function, called on drawn input: a matrix E, vectors v and w, ray sets L and M of 8 rays, a
-#: quaternion q (``_rotation(q)`` is a rotation) and a number x.
-FUZZ = {
+#: Every public function, called on drawn input (a matrix E, vectors v and w, ray sets L and M of 8 rays, a
+#: quaternion q whose ``_rotation(q)`` is a rotation, and a number x).
+_FUZZ = {
     "skew": lambda E, v, w, L, M, q, x: horn.skew(v),
     "unskew": lambda E, v, w, L, M, q, x: horn.unskew(horn.skew(v) if x > 0 else E),
     "essential": lambda E, v, w, L, M, q, x: horn.essential(v, _rotation(q)),
@@ -308,7 +308,7 @@ FUZZ = {
 def test_the_fuzz_calls_every_public_function():
     import inspect
     public = {name for name in horn.__all__ if inspect.isfunction(getattr(horn, name))}
-    assert set(FUZZ) == public, f"not fuzzed: {sorted(public - set(FUZZ))}; not public: {sorted(set(FUZZ) - public)}"
+    assert set(_FUZZ) == public, f"not fuzzed: {sorted(public - set(_FUZZ))}; not public: {sorted(set(_FUZZ) - public)}"
 
 
 _any = st.one_of(st.floats(allow_nan=False, allow_infinity=False), st.sampled_from([0.0, np.nan, np.inf, 1e-310, 1.7e308]))
@@ -320,7 +320,7 @@ _rays = st.one_of(arrays(np.float64, (8, 3), elements=_any),
                       lambda a: tuple(x + d for x, d in zip(horn.synthetic_scene(a[0], 8)[1:3], a[1] * a[2]))))
 
 
-@pytest.mark.parametrize("name", sorted(FUZZ))
+@pytest.mark.parametrize("name", sorted(_FUZZ))
 @given(E=wild, v=arrays(np.float64, 3, elements=st.one_of(_any, _tame)), w=arrays(np.float64, 3, elements=_tame),
        rays=_rays, q=arrays(np.float64, 4, elements=st.one_of(_tame, _any)), x=st.one_of(_tame, _any))
 def test_every_public_function_gives_a_finite_result_or_a_value_error_never_a_warning_and_keeps_its_input(
@@ -331,7 +331,7 @@ def test_every_public_function_gives_a_finite_result_or_a_value_error_never_a_wa
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:
-            out = FUZZ[name](*args)
+            out = _FUZZ[name](*args)
         except ValueError:
             out = None
     event("refused" if out is None else "returned")
