@@ -22,10 +22,28 @@ from .solutions import four_solutions
 #: The values of the ``weights`` argument.
 WEIGHTS = ("horn", "none")
 
-#: Below this ``D`` (:func:`variance_terms`) a ray pair counts as lying along the baseline: for
-#: unit vectors it is rounding.
-ALONG_BASELINE = 1e-20
+#: Below this ``D`` (:func:`variance_terms`) a ray pair with small ``t`` counts as lying along the baseline:
+#: for unit vectors it is rounding.
+ALONG_BASELINE = 1e-30
+#: Below this fraction of ``|b x r'|^2 + |b x l|^2`` a ray pair's ``D`` counts as zero where ``|t|`` is near 1:
+#: ``D`` is then a difference of terms near 2, and rounding leaves about 1e-16 of it.
+CROSSING = 1e-12
 NO_WEIGHT = "its coplanarity residual is zero for every rotation, so it cannot be weighted"
+PERPENDICULAR = ("its residual |t| = 1 is as large as it can be and does not change to first order as the rays "
+                 "turn, so it has no first-order variance and cannot be weighted; under this pose it is a gross outlier")
+
+
+def _size(l, rp, b):
+    """``|b x r'|^2 + |b x l|^2``, the terms of ``D`` before ``-2 t^2``."""
+    bxr, bxl = ew.cross(b, rp), ew.cross(b, l)
+    return ew.dot(bxr, bxr) + ew.dot(bxl, bxl)
+
+
+def _unweighted(D, t, size):
+    """The pairs without a weight: those along the baseline and those with l, r' and b mutually perpendicular."""
+    along = ~(D > ALONG_BASELINE) & ~(t * t > 0.5)
+    perpendicular = ~(D > CROSSING * size) & (t * t > 0.5)
+    return along, perpendicular
 
 
 class Orientation(NamedTuple):
@@ -125,11 +143,24 @@ def horn_weights(l, r, b, R):
     -------
     w : ndarray, shape (..., n)
 
+    Notes
+    -----
+    For unit rays ``D = |b x r' - t l|^2 + |l x b - t r'|^2``, so ``D = 0`` exactly when both rays lie
+    along the baseline (``t = 0``), or when ``l``, ``r'`` and ``b`` are mutually perpendicular
+    (``|t| = 1``).  In both cases ``t`` is stationary as the rays turn and its first-order variance is
+    zero.  The weight is a first-order formula, valid where the ray errors are small against the
+    angles that ``D`` measures; near the second configuration it grows without bound while ``|t|``
+    is near its largest, so a pair near it is a gross outlier, which least squares does not guard
+    against.
+
     Raises
     ------
     ValueError
-        For a ray pair along the baseline (``D = 0``, or below ``1e-20``, which is rounding): its
-        residual is zero whatever ``R`` is, so it says nothing about the orientation.
+        For a ray pair along the baseline (``D`` at most ``1e-30``, which is rounding: rays 1e-15 from it): its residual
+        is zero whatever ``R`` is, so it says nothing about the orientation.  For a pair with ``l``,
+        ``r'`` and ``b`` mutually perpendicular (``D`` at most ``1e-12`` of ``|b x r'|^2 + |b x l|^2``,
+        where it is a difference of terms near 2): its residual is as large as it can be and has no
+        first-order variance.  Each message says which.
 
     Examples
     --------
@@ -137,8 +168,17 @@ def horn_weights(l, r, b, R):
     >>> horn_weights(l, r, [1.0, 0.0, 0.0], np.eye(3))    # D = 1 + 1 - 0
     array([0.5])
     """
-    D = variance_terms(l, r, b, R)[0]
-    v.require(~(D > ALONG_BASELINE), "a ray pair lies along the baseline{at}: " + NO_WEIGHT)
+    l, r = v.real_array(l, "l", (3,)), v.real_array(r, "r", (3,))
+    b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    _pose_stacks(l, r, b, R)
+    with np.errstate(over="ignore", invalid="ignore"):
+        t, c, d, rp = _coplanarity(l, r, b, R)
+        D = _variance(l, rp, b[..., None, :], t, c, d)[0]
+        size = _size(l, rp, b[..., None, :])
+    _finite((D, size[..., None]), "the variance terms")
+    along, perpendicular = _unweighted(D, t, size)
+    v.require(along, "a ray pair lies along the baseline{at}: " + NO_WEIGHT)
+    v.require(perpendicular, "a ray pair has l, r' and b mutually perpendicular{at}: " + PERPENDICULAR)
     return 1 / D
 
 
@@ -213,18 +253,19 @@ def _terms(l, r, b, R, weights, jacobian=True):
     """The residuals ``t / sqrt(D)`` (or ``t``) and their Jacobian in ``(db1, db2, omega)``, for (m, n, 3) rays.
 
     ``t`` and its derivatives are computed once, and ``D`` and its derivatives from them.
-    Returns ``(rho, J, ok)``: ``ok`` is False for a member with a pair whose ``D`` is not above
-    ``ALONG_BASELINE``, whose residuals are then not used.
+    Returns ``(rho, J, code)``: ``code`` is 0 for a member whose pairs all have a weight, else the key of
+    :data:`_FAILURES` that says why one has none (:func:`_unweighted`); its residuals are then not used.
     """
     t, c, d, rp = _coplanarity(l, r, b, R)
     u1, u2 = _tangent(b)
     tangent = lambda g: np.concatenate([ew.dot(g, u1[..., None, :])[..., None], ew.dot(g, u2[..., None, :])[..., None]], -1)
     J = np.concatenate([tangent(c), d], axis=-1) if jacobian else None
     if weights == "none":
-        return t, J, np.ones(t.shape[:-1], dtype=bool)
+        return t, J, np.zeros(t.shape[:-1], dtype=int)
     D, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
-    ok = (D > ALONG_BASELINE).all(axis=-1)
-    D = np.where(D > ALONG_BASELINE, D, 1.0)
+    along, perpendicular = _unweighted(D, t, _size(l, rp, b[..., None, :]))
+    ok = np.where(perpendicular.any(axis=-1), 5, np.where(along.any(axis=-1), 1, 0))
+    D = np.where(along | perpendicular, 1.0, D)
     rho = t / np.sqrt(D)
     if jacobian:   # d(t / sqrt D) = dt / sqrt D - (t / 2) D^(-3/2) dD
         JD = np.concatenate([tangent(gb), gw], axis=-1)
@@ -235,6 +276,7 @@ def _terms(l, r, b, R, weights, jacobian=True):
 #: Why a fit of one start failed, by the status code :func:`_fit` gives it (0 is success).
 _FAILURES = {
     1: "a ray pair lies along the baseline{at}: " + NO_WEIGHT,
+    5: "a ray pair has l, r' and b mutually perpendicular{at}: " + PERPENDICULAR,
     2: "the ray pairs do not fix the orientation{at}: some change of the pose leaves every residual "
        "unchanged to first order",
     3: "no step lowers the cost{at}: the ray pairs may not fix the orientation",
@@ -268,9 +310,10 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     while active.any():
         a = np.flatnonzero(active & fresh)
         if a.size:
-            rho_a, J_a, ok = _terms(l[a], r[a], b[a], R[a], weights)
+            rho_a, J_a, code = _terms(l[a], r[a], b[a], R[a], weights)
             rho[a], J[a] = rho_a, J_a
-            status[a[~ok]] = 1
+            ok = code == 0
+            status[a[~ok]] = code[~ok]
             iterations[a] += 1
             active[a[~ok]] = False
             over = a[iterations[a] > max_iter]
@@ -299,7 +342,8 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
         delta = -np.linalg.solve(A, g[..., None])[..., 0]
         predicted = -(2 * np.sum(g * delta, axis=-1) + np.sum(delta * np.matmul(H, delta[..., None])[..., 0], axis=-1))
         bn, Rn = _step(b[a], R[a], delta)
-        rho_n, _, ok_n = _terms(l[a], r[a], bn, Rn, weights, jacobian=False)
+        rho_n, _, code_n = _terms(l[a], r[a], bn, Rn, weights, jacobian=False)
+        ok_n = code_n == 0
         actual = cost - np.where(ok_n, np.sum(rho_n * rho_n, axis=-1), np.inf)
         q = actual / np.where(predicted > 0, predicted, np.inf)
         lower = ok_n & (actual >= 0)

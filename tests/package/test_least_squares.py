@@ -272,3 +272,29 @@ def test_a_start_rotation_within_tolerance_still_gives_a_rotation_to_rounding():
     s, l, r = _noisy(15, 20)
     fit = horn.relative_orientation(l, r, b0=s.b, R0=s.R * (1 + 4.9e-9))     # accepted: within 1e-8
     assert np.abs(fit.R @ fit.R.T - np.eye(3)).max() < 1e-14 and abs(np.linalg.det(fit.R) - 1) < 1e-14
+
+
+def test_a_pair_with_l_r_and_b_mutually_perpendicular_is_refused_as_what_it_is():
+    """l = e1, r = e2, b = e3: D = 1 + 1 - 2 = 0 with |t| = 1, the largest residual, not a point on the baseline."""
+    l, r, b = np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]), np.array([0, 0, 1.0])
+    assert abs(horn.coplanarity_terms(l, r, b, np.eye(3))[0][0]) == 1.0
+    assert horn.variance_terms(l, r, b, np.eye(3))[0][0] == 0.0
+    with pytest.raises(ValueError, match="mutually perpendicular.*gross outlier"):
+        horn.horn_weights(l, r, b, np.eye(3))
+    s = horn.synthetic_scene(16, 10)
+    lu, ru = _unit(s.l), _unit(s.r)
+    b_unit = _unit(s.b)
+    u = _unit(np.cross(b_unit, [0.3, 0.5, 0.7]))
+    lu[4], ru[4] = u, s.R.T @ np.cross(b_unit, u)            # perpendicular to each other and to b
+    with pytest.raises(ValueError, match="mutually perpendicular"):
+        horn.relative_orientation(lu, ru, b0=b_unit, R0=s.R)
+
+
+def test_a_pair_close_to_the_baseline_but_above_rounding_is_weighted():
+    """Rays 1e-11 from the baseline have D of about 2e-22: small, but far above the rounding of unit vectors."""
+    b = np.array([0, 0, 1.0])
+    l, r = _unit(np.array([[1e-11, 0, 1.0]])), _unit(np.array([[0, 1e-11, 1.0]]))
+    w = horn.horn_weights(l, r, b, np.eye(3))
+    assert np.isclose(w[0], 1 / 2e-22, rtol=1e-4)
+    with pytest.raises(ValueError, match="along the baseline"):
+        horn.horn_weights(b[None], b[None], b, np.eye(3))
