@@ -210,6 +210,16 @@ def registry():
         omega.dot(2 * rp.cross(bxr.cross(b)) - 4 * t_res(b, R) * rp.cross(l.cross(b))))
     add("claim-ls-weights", (l.dot(l) * v - v.dot(l) * l).dot(l.dot(l) * v - v.dot(l) * l),
         l.dot(l) * (l.dot(l) * v.dot(v) - v.dot(l) ** 2))
+    # The cost's terms, with p playing r' = R r: D as a sum of squares, and its four poses of equal cost.
+    t_p = lambda bb_, pp: l.dot(bb_.cross(pp))
+    D_p = lambda bb_, pp: bb_.cross(pp).dot(bb_.cross(pp)) + bb_.cross(l).dot(bb_.cross(l)) - 2 * t_p(bb_, pp) ** 2
+    add("claim-ls-sum-of-squares", D_p(b, p) - 2 * t_p(b, p) ** 2 + t_p(b, p) ** 2 * (l.dot(l) + p.dot(p)),
+        (b.cross(p) - t_p(b, p) * l).dot(b.cross(p) - t_p(b, p) * l)
+        + (l.cross(b) - t_p(b, p) * p).dot(l.cross(b) - t_p(b, p) * p))
+    add("claim-ls-symmetry/flip-t", t_p(-b, p), -t_p(b, p))
+    add("claim-ls-symmetry/flip-D", D_p(-b, p), D_p(b, p))
+    add("claim-ls-symmetry/twist-t", t_p(b, F * p), -t_p(b, p), b_nonzero)
+    add("claim-ls-symmetry/twist-D", D_p(b, F * p), D_p(b, p), b_nonzero)
     # Degenerate configurations: planes and critical surfaces.
     H = sp.Matrix(3, 3, sp.symbols("h0:9", real=True))
     add("claim-planar", (H * r).T * hs.skew(u) * (H * r), sp.zeros(1, 1))
@@ -394,6 +404,10 @@ ARGUED = _argued(
      "For unit rays with independent errors of mean zero and variance sigma^2 in each direction across each ray, "
      "the residual t = l . (b x r') has, to first order in the errors, the variance sigma^2 D with "
      "D = |b x r'|^2 + |b x l|^2 - 2 t^2 (from the perpendicular parts of b x r' and l x b, claim-ls-weights)."),
+    ("claim-ls-zero-set", "13-least-squares",
+     "For unit rays l, r' and a unit baseline b, D = 0 exactly when both rays lie along the baseline (t = 0) or "
+     "when l, r' and b are mutually perpendicular (|t| = 1): D is the sum of the squared lengths of "
+     "b x r' - t l and l x b - t r' (claim-ls-sum-of-squares)."),
     ("claim-frozen-weights", "13-least-squares",
      "A stationary point of sum t_k^2 / D_k satisfies sum (t_k / D_k) grad t_k - (t_k^2 / 2 D_k^2) grad D_k = 0, "
      "while re-weighting with w_k = 1/D_k frozen during each step can rest only where sum (t_k / D_k) grad t_k = 0; "

@@ -38,6 +38,9 @@ EQUIVALENT = {
     ("eq-21", "b -> -b"): "(b (R^T b)^T)^T is even in b",
     ("eq-24", "b -> -b"): "E is linear in b, so its cofactors and B E are quadratic: the right side is even in b",
     ("claim-ls-jacobian/variance-rotation", "b -> -b"): "D is quadratic in b, and so is its derivative in a rotation",
+    ("claim-ls-sum-of-squares", "b -> -b"): "b x r' - t l and l x b - t r' are odd in b, so their squared lengths are even",
+    ("claim-ls-symmetry/flip-D", "b -> -b"): "D is quadratic in b",
+    ("claim-ls-symmetry/twist-D", "b -> -b"): "D is quadratic in b",
 }
 
 
