@@ -275,7 +275,7 @@ def test_a_start_rotation_within_tolerance_still_gives_a_rotation_to_rounding():
 
 
 def test_a_pair_with_l_r_and_b_mutually_perpendicular_is_refused_as_what_it_is():
-    """l = e1, r = e2, b = e3: D = 1 + 1 - 2 = 0 with |t| = 1, the largest residual, not a point on the baseline."""
+    """l = e1, r = e2, b = e3: D = 1 + 1 - 2 = 0 with t = -1, the largest residual, not a point on the baseline."""
     l, r, b = np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]), np.array([0, 0, 1.0])
     assert abs(horn.coplanarity_terms(l, r, b, np.eye(3))[0][0]) == 1.0
     assert horn.variance_terms(l, r, b, np.eye(3))[0][0] == 0.0
