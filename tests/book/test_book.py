@@ -298,3 +298,18 @@ def test_every_chapter_and_the_summary_end_with_their_key_points():
         later = "".join(texts[boxes[0] + 1:])
         assert "{exercise}" not in later and "## " not in later.replace("## References", ""), \
             f"{path.stem}: the key points are not at the end"
+
+
+def test_no_docstring_that_the_api_or_test_pages_show_has_bars_read_as_a_substitution():
+    """Outside literals, ``|t|`` in a docstring is a reStructuredText substitution, an error of the strict build."""
+    import ast
+    bars = re.compile(r"(?<![\w`|])\|[^\s|`](?:[^|`]*[^\s|`])?\|(?![\w`|])")
+    found = []
+    for path in sorted((ROOT / "horn").glob("*.py")) + sorted((ROOT / "tests").glob("*/test_*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.Module, ast.FunctionDef, ast.ClassDef)):
+                doc = ast.get_docstring(node) or ""
+                plain = re.sub(r"``.*?``|:math:`[^`]*`|`[^`]*`", "", doc, flags=re.S)
+                plain = "\n".join(line for line in plain.splitlines() if not line.lstrip().startswith(">>>"))
+                found += [f"{path.name}: {m.group(0)}" for m in bars.finditer(plain)]
+    assert not found, found[:5]
