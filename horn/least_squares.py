@@ -177,8 +177,8 @@ def horn_weights(l, r, b, R):
         size = _size(l, rp, b[..., None, :])
     _finite((D, size[..., None]), "the variance terms")
     along, perpendicular = _unweighted(D, t, size)
-    v.require(along, "a ray pair lies along the baseline{at}: " + NO_WEIGHT)
-    v.require(perpendicular, "a ray pair has l, r' and b mutually perpendicular{at}: " + PERPENDICULAR)
+    v.require(along, _FAILURES[1])
+    v.require(perpendicular, _FAILURES[5])
     return 1 / D
 
 
@@ -264,13 +264,13 @@ def _terms(l, r, b, R, weights, jacobian=True):
         return t, J, np.zeros(t.shape[:-1], dtype=int)
     D, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
     along, perpendicular = _unweighted(D, t, _size(l, rp, b[..., None, :]))
-    ok = np.where(perpendicular.any(axis=-1), 5, np.where(along.any(axis=-1), 1, 0))
+    code = np.where(perpendicular.any(axis=-1), 5, np.where(along.any(axis=-1), 1, 0))
     D = np.where(along | perpendicular, 1.0, D)
     rho = t / np.sqrt(D)
     if jacobian:   # d(t / sqrt D) = dt / sqrt D - (t / 2) D^(-3/2) dD
         JD = np.concatenate([tangent(gb), gw], axis=-1)
         J = J / np.sqrt(D)[..., None] - (rho / (2 * D))[..., None] * JD
-    return rho, J, ok
+    return rho, J, code
 
 
 #: Why a fit of one start failed, by the status code :func:`_fit` gives it (0 is success).
