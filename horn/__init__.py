@@ -36,7 +36,8 @@ from .coplanarity import coplanarity_residual, essential, skew, unskew
 from .essential_matrix import Residual, det, essential_residual, is_essential
 from .how_many_solutions import Depths, count_positive, depths, in_front, is_positive, positive_solution
 from .noisy_essential import eight_point, nearest_essential, nearest_rotation, relative_pose
-from .least_squares import (HornIteration, Orientation, baseline_from_rotation, coplanarity_terms, horn_iterate,
+from .least_squares import (Adjustment, HornIteration, Orientation, baseline_from_rotation, bundle_adjust,
+                            coplanarity_terms, horn_iterate,
                             horn_relative_orientation, horn_weights, icosahedral_rotations, pixel_weights,
                             relative_orientation, variance_terms)
 from .notation import from_opencv, swap_cameras, to_opencv
@@ -60,7 +61,7 @@ __all__ = [
     "svd_decompose", "eight_point", "nearest_essential", "nearest_rotation", "relative_pose",
     "relative_orientation", "horn_weights", "coplanarity_terms", "variance_terms", "Orientation",
     "horn_relative_orientation", "horn_iterate", "baseline_from_rotation", "pixel_weights",
-    "icosahedral_rotations", "HornIteration",
+    "icosahedral_rotations", "HornIteration", "bundle_adjust", "Adjustment",
     "eight_point_system", "eight_point_rank", "parallax", "critical_surface_points", "rotation_only", "RotationOnly",
     "homography_from_rays", "poses_from_homography", "HomographyPoses",
     "to_opencv", "from_opencv", "swap_cameras",

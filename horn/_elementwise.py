@@ -72,14 +72,20 @@ def entries(A):
 
 
 def vector(parts):
-    """(..., 3) vectors from three components."""
-    return np.stack(np.broadcast_arrays(*parts), axis=-1)
+    """(..., 3) vectors from three components (filled in place: much cheaper than stacking small arrays)."""
+    a, b, c = (np.asarray(x) for x in parts)
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape, c.shape) + (3,), dtype=np.result_type(a, b, c))
+    out[..., 0], out[..., 1], out[..., 2] = a, b, c
+    return out
 
 
 def matrix(parts):
-    """(..., 3, 3) matrices from nine entries, row by row."""
-    parts = np.broadcast_arrays(*parts)
-    return np.stack(parts, axis=-1).reshape(parts[0].shape + (3, 3))
+    """(..., 3, 3) matrices from nine entries, row by row (filled in place, as :func:`vector`)."""
+    parts = [np.asarray(x) for x in parts]
+    out = np.empty(np.broadcast_shapes(*(x.shape for x in parts)) + (3, 3), dtype=np.result_type(*parts))
+    for k, x in enumerate(parts):
+        out[..., k // 3, k % 3] = x
+    return out
 
 
 def dot(u, v):

@@ -23,6 +23,7 @@ from . import _validate as v
 from .how_many_solutions import count_positive, in_front
 from .degenerate_configurations import eight_point_rank, homography_from_rays, poses_from_homography
 from .noisy_essential import eight_point, nearest_essential, nearest_rotation
+from .pixels_to_rays import rays_from_pixels
 from .scene import rotation_from_quaternion
 from .solutions import four_solutions
 
@@ -38,12 +39,6 @@ CROSSING = 1e-12
 NO_WEIGHT = "its coplanarity residual is zero for every rotation, so it cannot be weighted"
 PERPENDICULAR = ("its residual |t| = 1 is as large as it can be and does not change to first order as the rays "
                  "turn, so it has no first-order variance and cannot be weighted; under this pose it is a gross outlier")
-
-
-def _size(l, rp, b):
-    """``|b x r'|^2 + |b x l|^2``, the terms of ``D`` before ``-2 t^2``."""
-    bxr, bxl = ew.cross(b, rp), ew.cross(b, l)
-    return ew.dot(bxr, bxr) + ew.dot(bxl, bxl)
 
 
 def _unweighted(D, t, size):
@@ -74,10 +69,12 @@ class Orientation(NamedTuple):
 
 
 def _coplanarity(l, r, b, R):
-    """``t``, ``c = r' x l``, ``d = r' x (l x b)`` and ``r' = R r`` for validated arrays, broadcast together."""
+    """``t``, ``c = r' x l``, ``d = r' x (l x b)`` and ``r' = R r`` for validated arrays, broadcast together.
+    (``d`` is computed as ``(r' . b) l - (r' . l) b``, the same vector, with one cross product fewer.)"""
     b = b[..., None, :]
     rp = ew.matvec(R[..., None, :, :], r)
-    t, c, d = ew.dot(l, ew.cross(b, rp)), ew.cross(rp, l), ew.cross(rp, ew.cross(l, b))
+    t, c = ew.dot(l, ew.cross(b, rp)), ew.cross(rp, l)
+    d = ew.dot(rp, b)[..., None] * l - ew.dot(rp, l)[..., None] * b
     shape = np.broadcast_shapes(t.shape + (3,), c.shape, d.shape)
     return t, np.broadcast_to(c, shape), d, rp
 
@@ -182,8 +179,7 @@ def horn_weights(l, r, b, R):
     _pose_stacks(l, r, b, R)
     with np.errstate(over="ignore", invalid="ignore"):
         t, c, d, rp = _coplanarity(l, r, b, R)
-        D = _variance(l, rp, b[..., None, :], t, c, d)[0]
-        size = _size(l, rp, b[..., None, :])
+        D, size = _variance(l, rp, b[..., None, :], t, c, d, gradients=False)
     _finite((D, size[..., None]), "the variance terms")
     along, perpendicular = _unweighted(D, t, size)
     v.require(along, _FAILURES[1])
@@ -198,9 +194,7 @@ def _member(i, lead):
 
 def _tangent(b):
     """Two unit vectors that with the unit ``b`` make a right-handed orthonormal basis."""
-    k = np.argmin(np.abs(b), axis=-1)
-    axis = np.zeros_like(b)
-    np.put_along_axis(axis, k[..., None], 1.0, axis=-1)
+    axis = (np.arange(3) == np.argmin(np.abs(b), axis=-1)[..., None]).astype(float)
     u1 = v.unit(ew.cross(b, axis))
     return u1, ew.cross(b, u1)
 
@@ -245,17 +239,23 @@ def variance_terms(l, r, b, R):
     _pose_stacks(l, r, b, R)
     with np.errstate(over="ignore", invalid="ignore"):
         t, c, d, rp = _coplanarity(l, r, b, R)
-        out = _variance(l, rp, b[..., None, :], t, c, d)
-    return _finite(out, "the variance terms")
+        D, _, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
+    return _finite((D, gb, gw), "the variance terms")
 
 
-def _variance(l, rp, b, t, c, d):
-    """``D``, ``gb`` and ``gw`` of :func:`variance_terms` from the terms of :func:`_coplanarity`."""
+def _variance(l, rp, b, t, c, d, gradients=True):
+    """``D``, ``|b x r'|^2 + |b x l|^2`` (the terms of ``D`` before ``-2 t^2``) and, with ``gradients``, ``gb`` and ``gw`` of
+    :func:`variance_terms`, from the terms of :func:`_coplanarity`.  The gradients are written with dot
+    products, ``r' x (b x r') = (r' . r') b - (r' . b) r'`` and ``r' x ((b x r') x b) = (r' . b)(b x r')``."""
     bxr, bxl = ew.cross(b, rp), ew.cross(b, l)
-    D = ew.dot(bxr, bxr) + ew.dot(bxl, bxl) - 2 * t * t
-    gb = 2 * (ew.cross(rp, bxr) + ew.cross(l, bxl)) - 4 * t[..., None] * c
-    gw = 2 * ew.cross(rp, ew.cross(bxr, b)) - 4 * t[..., None] * d
-    return D, gb, gw
+    size = ew.dot(bxr, bxr) + ew.dot(bxl, bxl)
+    D = size - 2 * t * t
+    if not gradients:
+        return D, size
+    rb, lb = ew.dot(rp, b)[..., None], ew.dot(l, b)[..., None]
+    gb = 2 * ((ew.dot(rp, rp) + ew.dot(l, l))[..., None] * b - rb * rp - lb * l) - 4 * t[..., None] * c
+    gw = 2 * rb * bxr - 4 * t[..., None] * d
+    return D, size, gb, gw
 
 
 def _terms(l, r, b, R, weights, jacobian=True):
@@ -266,13 +266,18 @@ def _terms(l, r, b, R, weights, jacobian=True):
     :data:`_FAILURES` that says why one has none (:func:`_unweighted`); its residuals are then not used.
     """
     t, c, d, rp = _coplanarity(l, r, b, R)
-    u1, u2 = _tangent(b)
-    tangent = lambda g: np.concatenate([ew.dot(g, u1[..., None, :])[..., None], ew.dot(g, u2[..., None, :])[..., None]], -1)
-    J = np.concatenate([tangent(c), d], axis=-1) if jacobian else None
+    J = None
+    if jacobian:
+        u1, u2 = (u[..., None, :] for u in _tangent(b))
+        tangent = lambda g: np.stack([ew.dot(g, u1), ew.dot(g, u2)], -1)
+        J = np.concatenate([tangent(c), d], axis=-1)
     if weights == "none":
         return t, J, np.zeros(t.shape[:-1], dtype=int)
-    D, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
-    along, perpendicular = _unweighted(D, t, _size(l, rp, b[..., None, :]))
+    if jacobian:
+        D, size, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
+    else:
+        D, size = _variance(l, rp, b[..., None, :], t, c, d, gradients=False)
+    along, perpendicular = _unweighted(D, t, size)
     code = np.where(perpendicular.any(axis=-1), 5, np.where(along.any(axis=-1), 1, 0))
     D = np.where(along | perpendicular, 1.0, D)
     rho = t / np.sqrt(D)
@@ -773,8 +778,8 @@ def _horn_weights(l, rp, b, R, t, c, d, weights):
     if weights == "none":
         return np.ones(t.shape), np.zeros(t.shape[:-1], dtype=int)
     if weights == "angles":
-        D = _variance(l, rp, b[..., None, :], t, c, d)[0]
-        along, perpendicular = _unweighted(D, t, _size(l, rp, b[..., None, :]))
+        D, size = _variance(l, rp, b[..., None, :], t, c, d, gradients=False)
+        along, perpendicular = _unweighted(D, t, size)
     else:
         D = _pixel_variance(l, rp, b[..., None, :], R)
         none = ~(D > ALONG_BASELINE)
@@ -1040,3 +1045,276 @@ def horn_relative_orientation(l, r, R0=None, starts=None, weights="angles", max_
     pick = lambda x: x[idx].reshape(lead + x.shape[1:])
     start = np.where(R0 is None, first, -1).reshape(lead)
     return Orientation(pick(bf), pick(Rf), pick(rho), pick(its), start, pick(front))
+
+
+# Two-view bundle adjustment ----------------------------------------------------------------------
+
+class Adjustment(NamedTuple):
+    """The result of :func:`bundle_adjust`."""
+
+    b: np.ndarray
+    """Unit baseline, (..., 3), in left camera coordinates."""
+    R: np.ndarray
+    """Rotation, (..., 3, 3), taking right camera coordinates to left ones."""
+    points: np.ndarray
+    """The points, (..., n, 3), in left camera coordinates, on the scale of the unit baseline."""
+    residuals: np.ndarray
+    """Reprojection errors in pixels, (..., n, 4): ``(u, v)`` in the left image, then in the right one."""
+    iterations: np.ndarray
+    """Levenberg-Marquardt iterations (Jacobians evaluated), (...)."""
+
+
+#: Why bundle adjustment of a member failed, by status code (0 is success).
+_BA_FAILURES = {
+    2: "the normal equations are singular{at}: the pixels do not fix the pose and the points",
+    3: "no step lowers the reprojection error{at}: the pixels may not fix the pose and the points",
+    4: "bundle_adjust did not converge in {max_iter} iterations{at}",
+    5: "a point lies in the plane z = 0 of a camera{at}, where it has no pixel: the start is too far from the pose",
+}
+
+
+def _projection(x, K):
+    """Pixels of points ``x`` (..., n, 3) in a camera ``K`` (..., 3, 3), and the derivative (..., n, 2, 3)
+    of each pixel in its point: ``(1/z) [[fx, s, -(u - cx)], [0, fy, -(v - cy)]]``."""
+    fx, s, cx = K[..., None, 0, 0], K[..., None, 0, 1], K[..., None, 0, 2]
+    fy, cy = K[..., None, 1, 1], K[..., None, 1, 2]
+    z = x[..., 2]
+    du, dv = (fx * x[..., 0] + s * x[..., 1]) / z, fy * x[..., 1] / z
+    zero = np.zeros_like(z)
+    J = np.stack([np.stack([fx / z + zero, s / z + zero, -du / z], -1),
+                  np.stack([zero, fy / z + zero, -dv / z], -1)], -2)
+    return np.stack([du + cx, dv + cy], -1), J
+
+
+def _reprojection(p_l, p_r, K_l, K_r, b, R, X, jacobian=True):
+    """Reprojection errors (m, n, 4) and, with ``jacobian``, their derivatives: in the points (m, n, 4, 3)
+    and in the pose step ``(db1, db2, omega)`` (m, n, 4, 5; the left rows are zero).  A right point is
+    ``x_r = R^T (X - b)``; it changes by ``R^T dX``, by ``-R^T db`` and, when ``R`` becomes
+    ``(I + [omega]x) R``, by ``R^T [X - b]x omega`` (chapter 13 derives it)."""
+    Rt = ew.transpose(R)[..., None, :, :]
+    Xb = X - b[..., None, :]
+    x_r = ew.matvec(Rt, Xb)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        q_l, A_l = _projection(X, K_l)
+        q_r, A_r = _projection(x_r, K_r)
+    e = np.concatenate([q_l - p_l, q_r - p_r], -1)
+    bad = ~(X[..., 2] != 0) | ~(x_r[..., 2] != 0) | ~np.isfinite(e).all(-1)
+    if not jacobian:
+        return e, None, None, bad.any(-1)
+    u1, u2 = _tangent(b)
+    # d x_r / d(db1, db2, omega) = [-R^T u1, -R^T u2, R^T [X - b]x], (m, n, 3, 5)
+    P = np.concatenate([-ew.matvec(Rt[..., 0, :, :], u1)[..., None, :, None] + 0 * Xb[..., None],
+                        -ew.matvec(Rt[..., 0, :, :], u2)[..., None, :, None] + 0 * Xb[..., None],
+                        np.matmul(Rt, ew.skew(Xb))], -1)
+    A_rRt = np.matmul(A_r, Rt)
+    JX = np.concatenate([A_l, A_rRt], -2)
+    Jp = np.concatenate([np.zeros(A_r.shape[:-1] + (5,)), np.matmul(A_r, P)], -2)
+    return e, JX, Jp, bad.any(-1)
+
+
+def _normal_step(e, JX, Jp, lam):
+    """The damped Gauss-Newton step of the pose and of every point, the points eliminated.
+
+    With ``U = sum Jp^T Jp``, ``W_k = Jp_k^T JX_k``, ``V_k = JX_k^T JX_k`` and the gradients
+    ``g_p = sum Jp^T e``, ``g_k = JX_k^T e_k``, each diagonal raised by the factor ``1 + lam``
+    (Marquardt), the pose step solves ``(U - sum W_k V_k^-1 W_k^T) dp = -(g_p - sum W_k V_k^-1 g_k)``
+    (the Schur complement of the 3x3 blocks ``V_k``), and then ``dX_k = -V_k^-1 (g_k + W_k^T dp)``.
+    Returns ``(dp, dX, g_p, g_X, dU, dV, singular)``, ``dU`` and ``dV`` the undamped diagonals."""
+    JXt, Jpt = np.swapaxes(JX, -1, -2), np.swapaxes(Jp, -1, -2)
+    U = np.matmul(Jpt, Jp).sum(-3)
+    W = np.matmul(Jpt, JX)
+    V = np.matmul(JXt, JX)
+    g_p = np.matmul(Jpt, e[..., None]).sum(-3)[..., 0]
+    g_X = np.matmul(JXt, e[..., None])[..., 0]
+    dU, dV = np.diagonal(U, 0, -2, -1), np.diagonal(V, 0, -2, -1)
+    Ud = U + lam[:, None, None] * (dU[..., :, None] * np.eye(5))
+    Vd = V + lam[:, None, None, None] * (dV[..., :, None] * np.eye(3))
+    finite = lambda x, axes: np.isfinite(x).all(axis=axes)
+    singular = ~(finite(Ud, (-2, -1)) & finite(Vd, (-3, -2, -1)) & finite(W, (-3, -2, -1))
+                 & finite(g_p, -1) & finite(g_X, (-2, -1)))
+    singular |= ~(np.linalg.det(np.where(singular[:, None, None, None], np.eye(3), Vd)) > 0).all(-1)
+    Vd = np.where(singular[:, None, None, None], np.eye(3), Vd)
+    Y = np.linalg.solve(Vd, np.concatenate([np.swapaxes(W, -1, -2), g_X[..., None]], -1))  # V^-1 [W^T, g]
+    S = Ud - np.matmul(W, Y[..., :5]).sum(-3)
+    rhs = g_p - np.matmul(W, Y[..., 5:]).sum(-3)[..., 0]
+    singular |= ~(finite(S, (-2, -1)) & (np.diagonal(S, 0, -2, -1) > 0).all(-1))
+    S = np.where(singular[:, None, None], np.eye(5), S)
+    scale = 1 / np.sqrt(np.diagonal(S, 0, -2, -1))
+    singular |= ~(np.linalg.eigvalsh(scale[..., :, None] * S * scale[..., None, :])[..., 0] > 1e-14)
+    S = np.where(singular[:, None, None], np.eye(5), S)
+    dp = -np.linalg.solve(S, rhs[..., None])[..., 0]
+    dX = -Y[..., 5] - np.matmul(Y[..., :5], dp[:, None, :, None])[..., 0]
+    return dp, dX, g_p, g_X, dU, dV, singular
+
+
+def _triangulate(l, r, b, R):
+    """The midpoints of the shortest segments between the left rays and the right rays ``b + mu R r``,
+    in left coordinates; NaN where the two rays are parallel."""
+    rp = ew.matvec(R[..., None, :, :], r)
+    bb = b[..., None, :]
+    ll, lr, rr, lb, rb = ew.dot(l, l), ew.dot(l, rp), ew.dot(rp, rp), ew.dot(l, bb), ew.dot(rp, bb)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        det = lr * lr - ll * rr
+        lam, mu = (lr * rb - rr * lb) / det, (ll * rb - lr * lb) / det
+    return 0.5 * (lam[..., None] * l + bb + mu[..., None] * rp)
+
+
+def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
+    """Levenberg-Marquardt on flat (m, n, 2) pixels from the poses (m, 3), (m, 3, 3) and points (m, n, 3),
+    with the damping schedule and the stopping tests of :func:`_fit`, but a first damping of 1e-7, not
+    1e-3: the Schur complement of the pose is far smaller than the pose's own diagonal, which the
+    damping scales, so a larger start would slow the first steps for nothing.  Returns
+    ``(b, R, X, iterations, status)``."""
+    b, R, X = b.copy(), R.copy(), X.copy()
+    m = b.shape[0]
+    lam, nu = np.full(m, 1e-9), np.full(m, 2.0)
+    iterations = np.zeros(m, dtype=int)
+    status = np.full(m, 4)
+    active = np.ones(m, dtype=bool)
+    e, JX, Jp, bad = _reprojection(p_l, p_r, K_l, K_r, b, R, X)
+    status[bad], active[bad] = 5, False
+    iterations[:] = 1
+    while active.any():
+        a = np.flatnonzero(active)
+        ea, cost = e[a], np.sum(e[a] ** 2, axis=(-2, -1))
+        dp, dX, g_p, g_X, dU, dV, singular = _normal_step(ea, JX[a], Jp[a], lam[a])
+        # the gradient test: the cosine between the residuals and every column of J at most gtol
+        cosine = np.maximum(np.abs(g_p / np.sqrt(np.where(dU > 0, dU, 1.0))).max(-1),
+                            np.abs(g_X / np.sqrt(np.where(dV > 0, dV, 1.0))).max((-2, -1)))
+        cosine = cosine / np.sqrt(np.where(cost > 0, cost, 1.0))
+        done = ~singular & ((cost == 0) | (cosine <= gtol))
+        status[a[singular]], status[a[done]] = 2, 0
+        active[a[singular | done]] = False
+        keep = ~(singular | done)
+        a, dp, dX, cost = a[keep], dp[keep], dX[keep], cost[keep]
+        if not a.size:
+            continue
+        Jd = np.matmul(JX[a], dX[..., None])[..., 0] + np.matmul(Jp[a], dp[:, None, :, None])[..., 0]
+        predicted = -(2 * np.sum(e[a] * Jd, axis=(-2, -1)) + np.sum(Jd * Jd, axis=(-2, -1)))
+        bn, Rn = _step(b[a], R[a], dp)
+        Xn = X[a] + dX
+        en, _, _, bad_n = _reprojection(p_l[a], p_r[a], K_l[a], K_r[a], bn, Rn, Xn, jacobian=False)
+        actual = cost - np.where(bad_n, np.inf, np.sum(np.where(bad_n[:, None, None], 0.0, en) ** 2, axis=(-2, -1)))
+        q = actual / np.where(predicted > 0, predicted, np.inf)
+        lower = ~bad_n & (actual >= 0)
+        size = np.maximum(np.abs(dp).max(-1), (np.abs(dX).max(-1) / np.maximum(1.0, np.abs(X[a]).max(-1))).max(-1))
+        settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (size <= xtol)
+        take = lower & ((q > 1e-4) | settled)
+        t = a[take]
+        b[t], R[t], X[t] = bn[take], Rn[take], Xn[take]
+        lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
+        nu[t] = 2.0
+        lam[a[~take]] *= nu[a[~take]]
+        nu[a[~take]] *= 2.0
+        status[a[settled]] = 0
+        active[a[settled]] = False
+        stuck = ~take & ~settled & (lam[a] > 1e16)
+        status[a[stuck]], active[a[stuck]] = 3, False
+        fresh = t[active[t]]
+        if fresh.size:
+            over = fresh[iterations[fresh] >= max_iter]
+            active[over] = False
+            fresh = fresh[iterations[fresh] < max_iter]
+        if fresh.size:
+            e[fresh], JX[fresh], Jp[fresh], bad_f = _reprojection(p_l[fresh], p_r[fresh], K_l[fresh], K_r[fresh],
+                                                                  b[fresh], R[fresh], X[fresh])
+            iterations[fresh] += 1
+            status[fresh[bad_f]], active[fresh[bad_f]] = 5, False
+    return b, R, X, iterations, status
+
+
+def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=1e-12, gtol=1e-10, xtol=1e-12):
+    """Two-view bundle adjustment: the pose and the points that minimise the reprojection error in pixels.
+
+    Minimises ``sum_k |pi(K_l X_k) - p_l,k|^2 + |pi(K_r R^T (X_k - b)) - p_r,k|^2`` over the unit
+    baseline ``b``, the rotation ``R`` and every point ``X_k`` (in left coordinates, so that the
+    left ray of ``X_k`` is ``l_k`` and its right ray ``R^T (X_k - b)`` is ``r_k``, eqs 1-5), with
+    ``pi(x, y, z) = (x/z, y/z)``.  For Gaussian pixel noise of equal variance in every coordinate
+    this is the maximum-likelihood estimate.  Each Levenberg-Marquardt iteration eliminates the
+    points exactly: the 3x3 blocks of the points are inverted one by one, the 5x5 Schur complement
+    gives the step of the pose (two tangent directions of ``b`` and a small rotation, as in
+    :func:`relative_orientation`), and each point's step follows from it (chapter 13 derives these
+    normal equations).  The points start at the midpoints of the two rays under the start pose.
+    The fit is local: it stays on the side of ``b`` it starts from, and ends at the minimum nearest
+    its start.
+
+    Parameters
+    ----------
+    p_l, p_r : array_like, shape (..., n, 2)
+        ``n >= 5`` pixel pairs: ``p_l`` in the left image, ``p_r`` in the right one.
+    K_l, K_r : array_like, shape (..., 3, 3)
+        The camera matrices (:func:`horn.rays_from_pixels`); ``K_r`` defaults to ``K_l``.  Their
+        stack shapes broadcast with the pixels'.
+    b0, R0 : array_like, optional
+        A start, (..., 3) and (..., 3, 3), both or neither; the scale of ``b0`` does not matter.
+        Without one, the start is :func:`relative_orientation` of the pixels' rays.
+    max_iter : int
+        Iterations (Jacobians evaluated) allowed before a member that has not converged raises.
+    ftol, gtol, xtol : float
+        The stopping tests of :func:`relative_orientation`; a point's step counts relative to the
+        size of the point where that is above 1.
+
+    Returns
+    -------
+    Adjustment
+        ``(b, R, points, residuals, iterations)``.
+
+    Raises
+    ------
+    ValueError
+        For bad pixels or camera matrices, fewer than 5 pairs, a bad start, a ray pair parallel
+        under the start, a point that reaches the plane ``z = 0`` of a camera, normal equations
+        that are singular, or a member that does not converge; naming the member.
+
+    Examples
+    --------
+    >>> s = synthetic_scene(4, 30)
+    >>> K = np.array([[1000.0, 0, 320], [0, 1000.0, 240], [0, 0, 1]])
+    >>> p_l, p_r = pixels_from_rays(s.l, K), pixels_from_rays(s.r, K)
+    >>> fit = bundle_adjust(p_l, p_r, K)
+    >>> bool(np.allclose(fit.b, s.b / np.linalg.norm(s.b)) and np.allclose(fit.R, s.R))
+    True
+    >>> bool(np.abs(fit.residuals).max() < 1e-6), fit.points.shape
+    (True, (30, 3))
+    """
+    p_l, p_r = v.real_array(p_l, "p_l", (2,)), v.real_array(p_r, "p_r", (2,))
+    if p_l.ndim < 2 or p_l.shape != p_r.shape:
+        raise ValueError(f"p_l and p_r must both have shape (..., n, 2), got {p_l.shape} and {p_r.shape}")
+    n = p_l.shape[-2]
+    if n < 5:
+        raise ValueError(f"a relative orientation has 5 degrees of freedom and needs at least 5 pixel pairs, got {n}")
+    K_l = v.calibrations(K_l, "K_l")
+    K_r = K_l if K_r is None else v.calibrations(K_r, "K_r")
+    max_iter = v.integer(max_iter, "max_iter", low=1)
+    ftol, gtol, xtol = (v.real_number(x, name, low=0.0, low_open=True)
+                        for x, name in ((ftol, "ftol"), (gtol, "gtol"), (xtol, "xtol")))
+    if (b0 is None) != (R0 is None):
+        raise ValueError("give both b0 and R0, or neither")
+    named = [("the pixels", p_l.shape[:-2]), ("K_l", K_l.shape[:-2]), ("K_r", K_r.shape[:-2])]
+    lead = v.stacks(*named)
+    l = rays_from_pixels(np.broadcast_to(p_l, lead + (n, 2)), K_l[..., None, :, :])
+    r = rays_from_pixels(np.broadcast_to(p_r, lead + (n, 2)), K_r[..., None, :, :])
+    if b0 is None:
+        start = relative_orientation(l, r)
+        b0, R0 = start.b, start.R
+    else:
+        b0 = v.unit(v.vectors(b0, "b0", nonzero="a zero baseline has no direction"))
+        R0 = nearest_rotation(v.rotations(R0, "R0"))
+        lead = v.stacks(*named, ("b0", b0.shape[:-1]), ("R0", R0.shape[:-2]))
+    flat = lambda x, tail: np.broadcast_to(x, lead + tail).reshape((-1,) + tail)
+    l, r, b, R = flat(l, (n, 3)), flat(r, (n, 3)), flat(b0, (3,)), flat(R0, (3, 3))
+    args = flat(p_l, (n, 2)), flat(p_r, (n, 2)), flat(K_l, (3, 3)), flat(K_r, (3, 3))
+    with np.errstate(all="ignore"):        # every result is checked: non-finite members raise below
+        X = _triangulate(l, r, b, R)
+        v.require(~np.isfinite(X).all(axis=(-2, -1)).reshape(lead),
+                  "a ray pair is parallel under the start{at}: it has no point to start from")
+        b, R, X, its, status = _adjust(*args, b, R, X, max_iter, ftol, gtol, xtol)
+        failed = status != 0
+        if failed.any():
+            code = int(status[failed][0])
+            raise ValueError(_BA_FAILURES[code].format(at=v.at(failed.reshape(lead)), max_iter=max_iter))
+        e = _reprojection(*args, b, R, X, jacobian=False)[0]
+    v.require(~np.isfinite(X).all(axis=(-2, -1)).reshape(lead) | ~np.isfinite(e).all(axis=(-2, -1)).reshape(lead),
+              "a point or a reprojection error is too large for float64{at}: scale the pixels or the cameras")
+    shape = lambda x: x.reshape(lead + x.shape[1:])
+    return Adjustment(shape(b), shape(R), shape(X), shape(e), shape(its))

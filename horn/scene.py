@@ -35,10 +35,9 @@ def rotation_from_quaternion(q):
     v.require(~(q != 0).any(axis=-1), "q is zero{at}: a zero quaternion is no rotation")
     q, _ = v.scaled(q, (-1,))
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    M = np.stack([
-        np.stack([w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y)], -1),
-        np.stack([2*(x*y + w*z), w*w - x*x + y*y - z*z, 2*(y*z - w*x)], -1),
-        np.stack([2*(x*z - w*y), 2*(y*z + w*x), w*w - x*x - y*y + z*z], -1)], -2)
+    M = ew.matrix([w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y),
+                   2*(x*y + w*z), w*w - x*x + y*y - z*z, 2*(y*z - w*x),
+                   2*(x*z - w*y), 2*(y*z + w*x), w*w - x*x - y*y + z*z])
     return M / (w*w + x*x + y*y + z*z)[..., None, None]
 
 

@@ -1,6 +1,8 @@
-"""horn.least_squares: the least-squares relative orientation, checked against a generic optimiser."""
+"""horn.least_squares: the least-squares relative orientation and two-view bundle adjustment, checked against a
+generic optimiser."""
 import numpy as np
 import pytest
+from hypothesis import given, settings, strategies as st
 from scipy.optimize import least_squares
 
 import horn
@@ -502,3 +504,127 @@ def test_relative_orientation_starts_a_noisy_planar_scene_from_the_homographys_p
         poses = horn.poses_from_homography(horn.homography_from_rays(l, r))
         assert min(horn.rotation_error(fit.R, poses.R[k]) for k in (0, 1)) < np.radians(2)
     assert from_homography >= 10
+
+
+# Two-view bundle adjustment ---------------------------------------------------------------------
+
+_K_R = np.array([[900.0, 2.0, 300.0], [0.0, 950.0, 250.0], [0.0, 0.0, 1.0]])   # a second camera, with skew
+
+
+def _pixels(seed, n, sigma_px, K_r=K):
+    rng = np.random.default_rng(seed)
+    s = horn.synthetic_scene(rng, n)
+    p_l = horn.pixels_from_rays(s.l, K) + rng.normal(0, sigma_px, (n, 2))
+    p_r = horn.pixels_from_rays(s.r, K_r) + rng.normal(0, sigma_px, (n, 2))
+    return s, p_l, p_r
+
+
+def _reprojection_errors(p_l, p_r, K_r, b, R, X):
+    """The reprojection errors written out with matrix products: an implementation of the cost of its own."""
+    x_l, x_r = X @ K.T, ((X - b) @ R) @ K_r.T
+    return np.concatenate([x_l[:, :2] / x_l[:, 2:] - p_l, x_r[:, :2] / x_r[:, 2:] - p_r], axis=1)
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=st.integers(0, 10**6), n=st.integers(8, 40), sigma_px=st.sampled_from([0.3, 1.0, 3.0]),
+       other=st.booleans())
+def test_bundle_adjust_agrees_with_scipy_least_squares_on_the_full_problem(seed, n, sigma_px, other):
+    """scipy's Levenberg-Marquardt over the pose and every point, from the same start pose and the same
+    midpoints, with the reprojection errors written out again; it must reach the same minimum to 1e-8."""
+    K_r = _K_R if other else K
+    s, p_l, p_r = _pixels(seed, n, sigma_px, K_r)
+    l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K_r)
+    b0, R0 = horn.relative_pose(l, r)
+    fit = horn.bundle_adjust(p_l, p_r, K, K_r, b0=b0, R0=R0)
+    # the midpoints of the rays under the start, written out here too
+    rp = r @ R0.T
+    A = np.stack([np.stack([np.sum(l * l, 1), -np.sum(l * rp, 1)], 1), np.stack([np.sum(l * rp, 1), -np.sum(rp * rp, 1)], 1)], 1)
+    lam, mu = np.linalg.solve(A, np.stack([l @ b0, rp @ b0], 1)[..., None])[..., 0].T
+    X0 = (lam[:, None] * l + b0 + mu[:, None] * rp) / 2
+    u1 = _unit(np.cross(b0, [1.0, 0.0, 0.0]))
+    u2 = np.cross(b0, u1)
+
+    def unpack(x):
+        angle = np.linalg.norm(x[2:5])
+        R = horn.rodrigues(x[2:5], angle) @ R0 if angle > 0 else R0
+        return _unit(b0 + x[0] * u1 + x[1] * u2), R, x[5:].reshape(n, 3)
+
+    res = least_squares(lambda x: _reprojection_errors(p_l, p_r, K_r, *unpack(x)).ravel(),
+                        np.concatenate([np.full(5, 1e-12), X0.ravel()]), method="lm", jac="3-point",
+                        xtol=1e-15, ftol=1e-15, gtol=1e-15)
+    b, R, X = unpack(res.x)
+    assert np.abs(b - fit.b).max() < 1e-8 and np.abs(R - fit.R).max() < 1e-8
+    assert (np.abs(X - fit.points).max(axis=1) < 1e-8 * np.maximum(1.0, np.abs(X).max(axis=1))).all()
+    assert np.allclose(fit.residuals, _reprojection_errors(p_l, p_r, K_r, fit.b, fit.R, fit.points), atol=1e-9)
+    assert np.isclose(np.sum(fit.residuals**2), 2 * res.cost, rtol=1e-10)
+
+
+def test_bundle_adjust_of_exact_pixels_is_the_true_pose_and_points():
+    s = horn.synthetic_scene(3, 20)
+    p_l, p_r = horn.pixels_from_rays(s.l, K), horn.pixels_from_rays(s.r, _K_R)
+    fit = horn.bundle_adjust(p_l, p_r, K, _K_R)
+    scale = np.linalg.norm(s.b)
+    assert np.allclose(fit.b, s.b / scale, atol=1e-10) and np.allclose(fit.R, s.R, atol=1e-10)
+    assert np.allclose(fit.points, s.points / scale, atol=1e-8) and np.abs(fit.residuals).max() < 1e-8
+
+
+def test_bundle_adjust_of_a_stack_gives_exactly_what_each_member_gives():
+    data = [_pixels(seed, 25, 1.0)[1:] for seed in range(6)]
+    p_l, p_r = (np.stack([d[k] for d in data]).reshape(2, 3, 25, 2) for k in (0, 1))
+    fit = horn.bundle_adjust(p_l, p_r, K)
+    assert fit.b.shape == (2, 3, 3) and fit.points.shape == (2, 3, 25, 3) and fit.residuals.shape == (2, 3, 25, 4)
+    for k, (pl, pr) in enumerate(data):
+        one = horn.bundle_adjust(pl, pr, K)
+        i = np.unravel_index(k, (2, 3))
+        for name in horn.Adjustment._fields:
+            assert np.array_equal(getattr(one, name), getattr(fit, name)[i]), name
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 10**6), step=st.floats(1e-6, 1e-3))
+def test_bundle_adjust_ends_where_no_nearby_pose_and_points_lower_the_reprojection_error(seed, step):
+    s, p_l, p_r = _pixels(seed, 30, 1.0)
+    fit = horn.bundle_adjust(p_l, p_r, K)
+    cost = np.sum(fit.residuals**2)
+    rng = np.random.default_rng(seed)
+    for _ in range(5):
+        b = _unit(fit.b + step * rng.normal(size=3))
+        R = horn.rodrigues(_unit(rng.normal(size=3)), step) @ fit.R
+        X = fit.points + step * rng.normal(size=fit.points.shape)
+        assert np.sum(_reprojection_errors(p_l, p_r, K, b, R, X) ** 2) >= cost * (1 - 1e-12)
+
+
+def test_bundle_adjust_is_closer_to_the_truth_than_the_ray_fit_over_many_scenes():
+    """Maximum likelihood: over 60 scenes its median errors are at most those of relative_orientation."""
+    data = [_pixels(seed, 30, 2.0) for seed in range(60)]
+    p_l, p_r = np.stack([d[1] for d in data]), np.stack([d[2] for d in data])
+    fit = horn.bundle_adjust(p_l, p_r, K)
+    rays = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K))
+    R_true = np.stack([d[0].R for d in data])
+    assert np.median(horn.rotation_error(fit.R, R_true)) <= np.median(horn.rotation_error(rays.R, R_true))
+
+
+@pytest.mark.parametrize("change, what", [
+    (lambda a: {**a, "p_r": a["p_r"][:-1]}, "both have shape"),
+    (lambda a: {**a, "p_l": a["p_l"][:4], "p_r": a["p_r"][:4]}, "at least 5 pixel pairs"),
+    (lambda a: {**a, "K_l": np.eye(3) * [1, 1, 2]}, "K_l must be upper triangular"),
+    (lambda a: {**a, "K_r": K * [[-1], [1], [1]]}, "K_r must have positive focal lengths"),
+    (lambda a: {**a, "b0": [1.0, 0.0, 0.0]}, "both b0 and R0"),
+    (lambda a: {**a, "b0": [0.0, 0.0, 0.0], "R0": np.eye(3)}, "zero baseline"),
+    (lambda a: {**a, "max_iter": 1, "xtol": 1e-300, "ftol": 1e-300, "gtol": 1e-300}, "did not converge in 1"),
+    (lambda a: {**a, "b0": [0.0, 0.0, 1.0], "R0": np.eye(3), "p_r": a["p_l"]}, "parallel under the start"),
+])
+def test_bundle_adjust_refuses_bad_arguments_and_says_why(change, what):
+    _, p_l, p_r = _pixels(5, 12, 1.0)
+    with pytest.raises(ValueError, match=what):
+        horn.bundle_adjust(**change(dict(p_l=p_l, p_r=p_r, K_l=K)))
+
+
+def test_bundle_adjust_names_the_member_that_fails_and_keeps_its_inputs():
+    _, p_l, p_r = _pixels(6, 12, 1.0)
+    copies = [x.copy() for x in (p_l, p_r, K)]
+    b0 = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+    with pytest.raises(ValueError, match=r"stack index \(0,\)"):
+        horn.bundle_adjust(np.stack([p_l, p_l]), np.stack([p_l, p_r]), K, b0=b0, R0=np.eye(3))
+    horn.bundle_adjust(p_l, p_r, K)
+    assert all(np.array_equal(a, b) for a, b in zip((p_l, p_r, K), copies))

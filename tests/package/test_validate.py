@@ -282,6 +282,8 @@ _FUZZ = {
     "nearest_rotation": lambda E, v, w, L, M, q, x: horn.nearest_rotation(E),
     "relative_pose": lambda E, v, w, L, M, q, x: horn.relative_pose(L, M),
     "relative_orientation": lambda E, v, w, L, M, q, x: horn.relative_orientation(L, M, max_iter=30),
+    "bundle_adjust": lambda E, v, w, L, M, q, x: horn.bundle_adjust(
+        L[:, :2], M[:, :2], _K, **({} if x > 0 else dict(b0=v, R0=_rotation(q))), max_iter=20),
     "horn_weights": lambda E, v, w, L, M, q, x: horn.horn_weights(L, M, v, _rotation(q)),
     "pixel_weights": lambda E, v, w, L, M, q, x: horn.pixel_weights(L, M, v, _rotation(q)),
     "baseline_from_rotation": lambda E, v, w, L, M, q, x: horn.baseline_from_rotation(L, M, _rotation(q)),
