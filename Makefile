@@ -15,7 +15,8 @@
 #                 switched off; no stored output may change, and the second run must print what
 #                 make test's run printed, figures included
 # make browser    open every page of the built book in headless Chromium (after make book; needs npm)
-# make bench      speed and accuracy against the SVD method and OpenCV (benchmarks/bench.py)
+# make bench      speed and accuracy against the SVD method and OpenCV, and the pose fits against PoseLib
+#                 (benchmarks/bench.py)
 # Each target creates .venv and installs the pinned requirements if needed.
 
 PYTHON ?= python3

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Speed and accuracy of horn.decompose against the SVD method and OpenCV, in one run.
+"""Speed and accuracy of horn.decompose against the SVD method and OpenCV, and the speed of the pose fits against
+PoseLib, in one run.
 
 Usage: python benchmarks/bench.py [N]        (default N = 1,000,000; make bench)
 
@@ -14,6 +15,14 @@ the cost of the essential-matrix check (decompose on a stack of 65,536 with the 
 without it) and the latency of one matrix against OpenCV's.  Targets: horn at least 5x the
 batched SVD method and at least 25x the OpenCV loop per matrix, with errors no larger than the
 SVD method's; the check at most 1.15x; one matrix at most 2x OpenCV's time.
+
+Then the pose fits, on 1,000 synthetic problems of 50 pixel pairs with 1 px of noise, each started from
+the eight-point pipeline (horn.relative_pose): the time per problem of horn.relative_orientation and of
+horn.bundle_adjust over that of PoseLib's refine_relative_pose (its Sampson refinement) from the same
+start, with PoseLib's default loss (Cauchy's) and with the least-squares loss, for one problem at a time and for the 1,000 in one batched call (PoseLib
+in a loop: it has no batched call), each ratio from timings taken in turn.  Targets for
+relative_orientation, against PoseLib's default: batched at most 2x its time per problem, one problem
+at most 10x.
 """
 import sys
 import time
@@ -111,7 +120,63 @@ def report(N, rows, single, ratios):
     return all(ok for _, ok in checks)
 
 
+def pose_fits(m=1000, n=50, seed=2000):
+    """Time per problem of relative_orientation and bundle_adjust over PoseLib's refine_relative_pose, with
+    its default loss and with the least-squares loss, one problem at a time and m problems in one call, all
+    from the eight-point start; the ratios, keyed (horn function, PoseLib loss, "one" or "batched")."""
+    import poselib
+    rng = np.random.default_rng(seed)
+    f = 1000.0
+    K = np.array([[f, 0.0, 320.0], [0.0, f, 240.0], [0.0, 0.0, 1.0]])
+    camera = {"model": "PINHOLE", "width": 640, "height": 480, "params": [f, f, 320.0, 240.0]}
+    scenes = [horn.synthetic_scene(rng, n) for _ in range(m)]
+    p_l = np.stack([horn.pixels_from_rays(s.l, K) + rng.normal(0.0, 1.0, (n, 2)) for s in scenes])
+    p_r = np.stack([horn.pixels_from_rays(s.r, K) + rng.normal(0.0, 1.0, (n, 2)) for s in scenes])
+    l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)
+    b0, R0 = horn.relative_pose(l, r)
+
+    def poselib_refine(k, options):
+        # PoseLib's camera 1 is the paper's right camera: points2D_1 = p_r, and its (R, t) is (R, b)
+        start = poselib.CameraPose()
+        start.R, start.t = R0[k], b0[k]
+        return poselib.refine_relative_pose(p_r[k], p_l[k], start, camera, camera, options)
+
+    one = {"relative_orientation": lambda k: horn.relative_orientation(l[k], r[k], b0[k], R0[k]),
+           "bundle_adjust": lambda k: horn.bundle_adjust(p_l[k], p_r[k], K, b0=b0[k], R0=R0[k])}
+    batched = {"relative_orientation": lambda: horn.relative_orientation(l, r, b0, R0),
+               "bundle_adjust": lambda: horn.bundle_adjust(p_l, p_r, K, b0=b0, R0=R0)}
+    losses = {"default (Cauchy)": {}, "least squares": {"loss_type": "TRIVIAL"}}
+    few = range(20)
+    ratios = {}
+    for name in one:
+        for loss, options in losses.items():
+            ratios[name, loss, "one"] = ratio_in_turn(lambda: [one[name](k) for k in few],
+                                                      lambda: [poselib_refine(k, options) for k in few], 5)
+            ratios[name, loss, "batched"] = ratio_in_turn(batched[name], lambda: [poselib_refine(k, options) for k in range(m)], 3)
+    return m, n, ratios
+
+
+def report_pose_fits(m, n, ratios):
+    print(f"pose fits, {m:,} problems of {n} pixel pairs at 1 px, from the eight-point start; time per problem "
+          "over that of PoseLib's refine_relative_pose:")
+    print(f"  {'':22s} {'PoseLib loss':18s} {'one problem':>12s} {f'{m:,} in one call':>18s}")
+    for name in ("relative_orientation", "bundle_adjust"):
+        for loss in ("default (Cauchy)", "least squares"):
+            print(f"  {name:22s} {loss:18s} {ratios[name, loss, 'one']:11.1f}x {ratios[name, loss, 'batched']:17.1f}x")
+    print("  (PoseLib has no batched call: its time for the 1,000 is a loop over them)")
+    target = "default (Cauchy)"
+    checks = [(f"relative_orientation batched at most 2x PoseLib's time per problem ({target} loss)",
+               ratios["relative_orientation", target, "batched"] <= 2),
+              (f"relative_orientation one problem at most 10x PoseLib's ({target} loss)",
+               ratios["relative_orientation", target, "one"] <= 10)]
+    for what, ok in checks:
+        print(f"{'met' if ok else 'MISSED'}: {what}")
+    return all(ok for _, ok in checks)
+
+
 if __name__ == "__main__":
     N = int(sys.argv[1]) if len(sys.argv) > 1 else 1_000_000
     rows, single, ratios = run(N)
-    sys.exit(0 if report(N, rows, single, ratios) else 1)
+    ok = report(N, rows, single, ratios)
+    ok = report_pose_fits(*pose_fits()) and ok
+    sys.exit(0 if ok else 1)

@@ -311,33 +311,21 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     most ``gtol`` (the gradient test of MINPACK), when a step lowers the cost by a relative
     amount of at most ``ftol`` and predicted no more, or when a step is at most ``xtol``.
 
-    Returns ``(b, R, iterations, status)``, status 0 for a fit that converged, else a key of
-    :data:`_FAILURES`.  Iterations count the Jacobians evaluated.
+    Each trial pose's residuals and Jacobian are computed together, so that a step taken needs no
+    second evaluation.  Returns ``(b, R, iterations, status)``, status 0 for a fit that converged,
+    else a key of :data:`_FAILURES`.  Iterations count the poses whose Jacobian was used: the start
+    and each step taken.
     """
     b, R = b.copy(), R.copy()
     m = b.shape[0]
     lam, nu = np.full(m, 1e-3), np.full(m, 2.0)
-    iterations = np.zeros(m, dtype=int)
+    iterations = np.ones(m, dtype=int)
     status = np.full(m, 4)
-    active = np.ones(m, dtype=bool)
-    fresh = np.ones(m, dtype=bool)           # the Jacobian at the current pose is still to be computed
-    rho = np.zeros((m, l.shape[-2]))
-    J = np.zeros((m, l.shape[-2], 5))
+    rho, J, code = _terms(l, r, b, R, weights)
+    status[code != 0] = code[code != 0]
+    active = code == 0
     while active.any():
-        a = np.flatnonzero(active & fresh)
-        if a.size:
-            rho_a, J_a, code = _terms(l[a], r[a], b[a], R[a], weights)
-            rho[a], J[a] = rho_a, J_a
-            ok = code == 0
-            status[a[~ok]] = code[~ok]
-            iterations[a] += 1
-            active[a[~ok]] = False
-            over = a[iterations[a] > max_iter]
-            active[over] = False
-            fresh[a] = False
         a = np.flatnonzero(active)
-        if not a.size:
-            break
         Ja, rh = J[a], rho[a]
         H = np.matmul(np.swapaxes(Ja, -1, -2), Ja)
         g = np.matmul(np.swapaxes(Ja, -1, -2), rh[..., None])[..., 0]
@@ -358,17 +346,18 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
         delta = -np.linalg.solve(A, g[..., None])[..., 0]
         predicted = -(2 * np.sum(g * delta, axis=-1) + np.sum(delta * np.matmul(H, delta[..., None])[..., 0], axis=-1))
         bn, Rn = _step(b[a], R[a], delta)
-        rho_n, _, code_n = _terms(l[a], r[a], bn, Rn, weights, jacobian=False)
+        # the trial pose's residuals and Jacobian together: where the step is taken, the Jacobian is ready
+        rho_n, J_n, code_n = _terms(l[a], r[a], bn, Rn, weights)
         ok_n = code_n == 0
         actual = cost - np.where(ok_n, np.sum(rho_n * rho_n, axis=-1), np.inf)
         q = actual / np.where(predicted > 0, predicted, np.inf)
         lower = ok_n & (actual >= 0)
         settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (np.abs(delta).max(axis=-1) <= xtol)
         take = lower & ((q > 1e-4) | settled)
-        b[a[take]], R[a[take]] = bn[take], Rn[take]
-        fresh[a[take]] = True
-        lam[a[take]] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
-        nu[a[take]] = 2.0
+        t = a[take]
+        b[t], R[t], rho[t], J[t] = bn[take], Rn[take], rho_n[take], J_n[take]
+        lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
+        nu[t] = 2.0
         lam[a[~take]] *= nu[a[~take]]
         nu[a[~take]] *= 2.0
         status[a[settled]] = 0
@@ -376,6 +365,9 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
         stuck = ~take & ~settled & (lam[a] > 1e16)
         status[a[stuck]] = 3
         active[a[stuck]] = False
+        moved = t[active[t]]
+        iterations[moved] += 1
+        active[moved[iterations[moved] > max_iter]] = False
     return b, R, iterations, status
 
 
@@ -1059,7 +1051,7 @@ class Adjustment(NamedTuple):
     points: np.ndarray
     """The points, (..., n, 3), in left camera coordinates, on the scale of the unit baseline."""
     residuals: np.ndarray
-    """Reprojection errors in pixels, (..., n, 4): ``(u, v)`` in the left image, then in the right one."""
+    """The reprojection errors in pixels, (..., n, 4), ``(u, v)`` in the left image and then in the right one."""
     iterations: np.ndarray
     """Levenberg-Marquardt iterations (Jacobians evaluated), (...)."""
 

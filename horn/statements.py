@@ -208,6 +208,16 @@ def registry():
         d_b.dot(2 * (rp.cross(bxr) + l.cross(bxl)) - 4 * t_res(b, R) * rp.cross(l)))
     add("claim-ls-jacobian/variance-rotation", sp.diff(D_of(b, step * R), s_step).subs(s_step, 0),
         omega.dot(2 * rp.cross(bxr.cross(b)) - 4 * t_res(b, R) * rp.cross(l.cross(b))))
+    # Two-view bundle adjustment: the derivatives of a right point and of a pixel.
+    X_pt, zeta = hs.vector("X"), hs.vector("zeta")
+    x_right = lambda bb_, RR, XX: RR.T * (XX - bb_)
+    add("claim-ba-jacobian/right-point",
+        sp.diff(x_right(b + s_step * d_b, step * R, X_pt + s_step * zeta), s_step).subs(s_step, 0),
+        R.T * (zeta - d_b + (X_pt - b).cross(omega)))
+    xs = hs.vector("x")
+    u_px, v_px = (fx * xs[0] + sk * xs[1] + cx * xs[2]) / xs[2], (fy * xs[1] + cy * xs[2]) / xs[2]
+    add("claim-ba-jacobian/projection", sp.Matrix([u_px, v_px]).jacobian(xs),
+        sp.Matrix([[fx, sk, -(u_px - cx)], [0, fy, -(v_px - cy)]]) / xs[2], ("x3 != 0: the point is off the camera's plane z = 0", xs[2]))
     add("claim-ls-weights", (l.dot(l) * v - v.dot(l) * l).dot(l.dot(l) * v - v.dot(l) * l),
         l.dot(l) * (l.dot(l) * v.dot(v) - v.dot(l) ** 2))
     # The cost's terms, with p playing r' = R r: D as a sum of squares, and its four poses of equal cost.
@@ -448,6 +458,10 @@ ARGUED = _argued(
      "A stationary point of sum t_k^2 / D_k satisfies sum (t_k / D_k) grad t_k - (t_k^2 / 2 D_k^2) grad D_k = 0, "
      "while re-weighting with w_k = 1/D_k frozen during each step can rest only where sum (t_k / D_k) grad t_k = 0; "
      "the conditions differ by sum (t_k^2 / 2 D_k^2) grad D_k."),
+    ("claim-ba-schur", "13-least-squares",
+     "With the points' 3x3 blocks V_k invertible, the damped normal equations of bundle adjustment are solved "
+     "exactly by the pose step of the reduced system (U - sum W_k V_k^-1 W_k^T) dp = -(g_p - sum W_k V_k^-1 g_k) "
+     "and then dX_k = -V_k^-1 (g_k + W_k^T dp): block elimination of the points."),
     # argued, 14-degenerate-configurations
     ("claim-ranks", "14-degenerate-configurations",
      "For k >= 8 ray pairs the eight-point system has rank at most 6 on a plane or with a shared centre and at most 7 "
@@ -567,18 +581,44 @@ MEASURED = _measured(
     # measured, 13-least-squares
     ("meas-ls-compare", "13-least-squares",
      "In the comparison at 0.5, 1 and 2 px, every method's errors grew with the noise, the eight-point pipeline "
-     "and OpenCV USAC were close at 0.5 and 1 px, and at 2 px OpenCV's errors were the largest of the three.",
-     "median and 90th-percentile errors, rotation and baseline: increasing from level to level for each method; "
-     "OpenCV's / eight-point's between 2/3 and 1.5 at 0.5 and 1 px; at 2 px OpenCV's > both others'; "
-     "200 scenes of 50 points per level", 200),
+     "and OpenCV USAC were close at 0.5 and 1 px, and at 2 px OpenCV's errors were above the eight-point "
+     "pipeline's and least squares'.",
+     "median and 90th-percentile errors, rotation and baseline: increasing from level to level for each of the "
+     "seven methods; OpenCV's / eight-point's between 2/3 and 1.5 at 0.5 and 1 px; at 2 px OpenCV's > the "
+     "eight-point pipeline's and least squares'; 200 scenes of 50 points per level", 200),
+    ("meas-ls-ml", "13-least-squares",
+     "Against two-view bundle adjustment (maximum likelihood), PoseLib's refinement of the Sampson error with a "
+     "least-squares loss ended closest to its pose, the book's least-squares fit next, with median errors close "
+     "to bundle adjustment's; PoseLib's default Cauchy loss moved further from it as the noise grew.",
+     "at each of 0.5, 1 and 2 px, 200 scenes of 50 points: median angle between a method's rotation and bundle "
+     "adjustment's over bundle adjustment's median rotation error (the gap) < 0.01 for PoseLib's least-squares "
+     "refinement, between 0.02 and 0.5 for least squares and below that of the eight-point pipeline, OpenCV, "
+     "PoseLib with the Cauchy loss and PoseLib's LO-RANSAC; least squares' median errors / bundle adjustment's "
+     "between 0.85 and 1.2, the eight-point pipeline's > 1.2; the Cauchy loss's gap increasing with the noise", 200),
+    ("meas-ls-ml-edges", "13-least-squares",
+     "With a wide field of view the book's least-squares fit moved further from bundle adjustment's pose than with "
+     "the usual one, while PoseLib's least-squares Sampson refinement stayed on it.",
+     "100 scenes of 50 points at 1 px with fov = 3: least squares' gap (as in meas-ls-ml) > its gap at fov = 1 and "
+     "1 px; PoseLib's least-squares refinement's gap < 0.01; least squares' median errors < 1.3 x bundle "
+     "adjustment's", 100),
+    ("meas-ls-outliers", "13-least-squares",
+     "With 10, 30 and 50% outliers among 100 pairs, PoseLib's LO-RANSAC and OpenCV's USAC kept almost no outliers; "
+     "with a threshold of 4 px they kept nearly every inlier, and least squares then bundle adjustment on "
+     "PoseLib's inliers came close to bundle adjustment on the true inliers; with 1.96 px they lost some inliers "
+     "and the final errors were larger.",
+     "100 scenes per fraction, 1 px of noise on the inliers: median precision > 0.97 for both estimators at both "
+     "thresholds; at 4 px median recall > 0.97 and the median errors of PoseLib + least squares and of PoseLib + "
+     "least squares + bundle adjustment < 1.2 x the reference's; at 1.96 px median recall < 0.99; the final "
+     "rotation error over the reference's, averaged over the fractions, larger at 1.96 px than at 4 px", 100),
     ("meas-ls-points", "13-least-squares",
      "At one pixel of noise and 15 to 120 points, every method's median error fell with the number of points, "
-     "least squares had the lowest at each count, and neither the eight-point pipeline nor OpenCV was ahead "
-     "at every count.",
-     "median rotation and baseline errors decreasing with the count for each method; least squares' < both "
-     "others' at each of 4 counts, its median rotation error <= 0.7 x the eight-point pipeline's; for rotation "
-     "and for baseline, the eight-point pipeline's median < OpenCV's at some but not all counts; 100 scenes "
-     "per count", 100),
+     "least squares had the lowest of the first three at each count, neither the eight-point pipeline nor OpenCV "
+     "was ahead at every count, and least squares stayed close to bundle adjustment.",
+     "median rotation and baseline errors decreasing with the count for each of the seven methods; least squares' "
+     "< the eight-point pipeline's and OpenCV's at each of 4 counts, its median rotation error <= 0.7 x the "
+     "eight-point pipeline's; for rotation and for baseline, the eight-point pipeline's median < OpenCV's at some "
+     "but not all counts; least squares' medians between 0.85 and 1.25 x bundle adjustment's, PoseLib's "
+     "least-squares refinement's < 1.05 x; 100 scenes per count", 100),
     ("meas-ls-horn-start", "13-least-squares",
      "Horn's method from the 60 icosahedral starts, with no initial guess, found on every one of 100 general and "
      "100 planar scenes a cost no higher than that of its iteration from the true rotation.",
@@ -602,8 +642,8 @@ MEASURED = _measured(
      "and their ratio between 0.9 and 1.1 on 200 with fov = 1; both started from the truth, all settled", 200),
     ("meas-ls-accuracy", "13-least-squares",
      "Least squares on the rays had the smallest median and 90th-percentile rotation and baseline errors of the "
-     "three methods (eight-point + Horn, OpenCV USAC, least squares) at each of 0.5, 1 and 2 px of pixel noise.",
-     "median and 90th-percentile errors of least squares < those of the other two methods, for rotation and "
+     "first three methods (eight-point + Horn, OpenCV USAC, least squares) at each of 0.5, 1 and 2 px of pixel noise.",
+     "median and 90th-percentile errors of least squares < those of the eight-point pipeline and OpenCV, for rotation and "
      "baseline, at each of 3 noise levels; 200 scenes of 50 points per level", 200),
     ("meas-ls-iterations", "13-least-squares",
      "Started from the closed-form pipeline, the least-squares fit converged in few iterations.",

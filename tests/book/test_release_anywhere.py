@@ -7,7 +7,7 @@ its metadata names the distribution and its ``book`` extra.
 
 A course directory is made from the chapters and every assignment released by nbgrader.  One fresh
 venv is made for the whole session (``python -m venv``, then ``pip install ipykernel``, pinned as in
-requirements.txt); before any notebook runs, neither horn nor numpy, sympy, matplotlib or OpenCV
+requirements.txt); before any notebook runs, neither horn nor numpy, sympy, matplotlib, OpenCV or PoseLib
 imports in it.  Each released notebook, its answer cells filled with the reference solution (what a
 student who answers correctly writes), is executed by nbclient from this process in a kernel of that
 venv, registered nowhere but in a temporary kernel folder, in a copy of the notebook's release
@@ -36,7 +36,7 @@ import distribution  # noqa: E402
 
 CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exercises(nbformat.read(p, 4)))
 #: What the assignments import besides horn, by import name, which the ``book`` extra must bring.
-IMPORTS = ("numpy", "sympy", "matplotlib", "cv2")
+IMPORTS = ("numpy", "sympy", "matplotlib", "cv2", "poselib")
 
 pytestmark = pytest.mark.xdist_group("release-anywhere")
 
