@@ -19,8 +19,9 @@ SVD method's; the check at most 1.15x; one matrix at most 2x OpenCV's time.
 Then the pose fits, on 1,000 synthetic problems of 50 pixel pairs with 1 px of noise, each started from
 the eight-point pipeline (horn.relative_pose): the time per problem of horn.relative_orientation and of
 horn.bundle_adjust over that of PoseLib's refine_relative_pose (its Sampson refinement) from the same
-start, with PoseLib's default loss (Cauchy's) and with the least-squares loss, for one problem at a time and for the 1,000 in one batched call (PoseLib
-in a loop: it has no batched call), each ratio from timings taken in turn.  Targets for
+start, with PoseLib's default loss (Cauchy's) and with the least-squares loss, for one problem at a
+time and for the 1,000 in one batched call (PoseLib in a loop: it has no batched call), each ratio
+from timings taken in turn.  Targets for
 relative_orientation, against PoseLib's default: batched at most 2x its time per problem, one problem
 at most 10x.
 """
