@@ -58,7 +58,7 @@ class Orientation(NamedTuple):
     residuals: np.ndarray
     """The weighted residuals ``sqrt(w_k) t_k``, (..., n), whose squares sum to the cost."""
     iterations: np.ndarray
-    """Levenberg-Marquardt iterations (Jacobians evaluated) of the fit kept, (...)."""
+    """Levenberg-Marquardt iterations of the fit kept, counting the start and each step taken that did not end the fit, (...)."""
     start: np.ndarray
     """The start the fit kept, (...).  0-3 is one of the four solutions of the eight-point estimate (in the
     order of :func:`horn.four_solutions`), or 0 for Horn's method's pose where the system has rank below 8
@@ -314,7 +314,7 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     Each trial pose's residuals and Jacobian are computed together, so that a step taken needs no
     second evaluation.  Returns ``(b, R, iterations, status)``, status 0 for a fit that converged,
     else a key of :data:`_FAILURES`.  Iterations count the poses whose Jacobian was used: the start
-    and each step taken.
+    and each step taken that did not end the fit.
     """
     b, R = b.copy(), R.copy()
     m = b.shape[0]
@@ -510,7 +510,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         ``"horn"`` (the default): :func:`horn_weights`, the inverse variances of the residuals
         for equal angular errors in the rays; ``"none"``: every residual alike.
     max_iter : int
-        Iterations (Jacobians evaluated) allowed before a member that has not converged raises.
+        Iterations (the start and each step taken that did not end the fit) allowed before a member that has not converged raises.
     ftol : float
         Converged when a step lowers the cost by at most this fraction of it, and predicted no more.
     gtol : float
@@ -1053,7 +1053,7 @@ class Adjustment(NamedTuple):
     residuals: np.ndarray
     """The reprojection errors in pixels, (..., n, 4), ``(u, v)`` in the left image and then in the right one."""
     iterations: np.ndarray
-    """Levenberg-Marquardt iterations (Jacobians evaluated), (...)."""
+    """Levenberg-Marquardt iterations, counting the start and each step taken that did not end the fit, (...)."""
 
 
 #: Why bundle adjustment of a member failed, by status code (0 is success).
@@ -1159,7 +1159,7 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
     ``(b, R, X, iterations, status)``."""
     b, R, X = b.copy(), R.copy(), X.copy()
     m = b.shape[0]
-    lam, nu = np.full(m, 1e-9), np.full(m, 2.0)
+    lam, nu = np.full(m, 1e-7), np.full(m, 2.0)
     iterations = np.zeros(m, dtype=int)
     status = np.full(m, 4)
     active = np.ones(m, dtype=bool)
@@ -1241,7 +1241,7 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
         A start, (..., 3) and (..., 3, 3), both or neither; the scale of ``b0`` does not matter.
         Without one, the start is :func:`relative_orientation` of the pixels' rays.
     max_iter : int
-        Iterations (Jacobians evaluated) allowed before a member that has not converged raises.
+        Iterations (the start and each step taken that did not end the fit) allowed before a member that has not converged raises.
     ftol, gtol, xtol : float
         The stopping tests of :func:`relative_orientation`; a point's step counts relative to the
         size of the point where that is above 1.

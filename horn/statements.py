@@ -588,10 +588,10 @@ MEASURED = _measured(
      "eight-point pipeline's and least squares'; 200 scenes of 50 points per level", 200),
     ("meas-ls-ml", "13-least-squares",
      "Against two-view bundle adjustment (maximum likelihood), PoseLib's refinement of the Sampson error with a "
-     "least-squares loss ended closest to its pose, the book's least-squares fit next, with median errors close "
+     "least-squares loss ended closest to its rotation and baseline, the book's least-squares fit next, with median errors close "
      "to bundle adjustment's; PoseLib's default Cauchy loss moved further from it as the noise grew.",
-     "at each of 0.5, 1 and 2 px, 200 scenes of 50 points: median angle between a method's rotation and bundle "
-     "adjustment's over bundle adjustment's median rotation error (the gap) < 0.01 for PoseLib's least-squares "
+     "at each of 0.5, 1 and 2 px, 200 scenes of 50 points, for the rotation and for the baseline: the median angle "
+     "between a method's estimate and bundle adjustment's over bundle adjustment's median error (the gap) < 0.01 for PoseLib's least-squares "
      "refinement, between 0.02 and 0.5 for least squares and below that of the eight-point pipeline, OpenCV, "
      "PoseLib with the Cauchy loss and PoseLib's LO-RANSAC; least squares' median errors / bundle adjustment's "
      "between 0.85 and 1.2, the eight-point pipeline's > 1.2; the Cauchy loss's gap increasing with the noise", 200),
@@ -599,14 +599,15 @@ MEASURED = _measured(
      "With a wide field of view the book's least-squares fit moved further from bundle adjustment's pose than with "
      "the usual one, while PoseLib's least-squares Sampson refinement stayed on it.",
      "100 scenes of 50 points at 1 px with fov = 3: least squares' gap (as in meas-ls-ml) > its gap at fov = 1 and "
-     "1 px; PoseLib's least-squares refinement's gap < 0.01; least squares' median errors < 1.3 x bundle "
+     "1 px, rotation and baseline; PoseLib's least-squares refinement's gaps < 0.01; least squares' median errors < 1.3 x bundle "
      "adjustment's", 100),
     ("meas-ls-outliers", "13-least-squares",
      "With 10, 30 and 50% outliers among 100 pairs, PoseLib's LO-RANSAC and OpenCV's USAC kept almost no outliers; "
      "with a threshold of 4 px they kept nearly every inlier, and least squares then bundle adjustment on "
      "PoseLib's inliers came close to bundle adjustment on the true inliers; with 1.96 px they lost some inliers "
-     "and the final errors were larger.",
-     "100 scenes per fraction, 1 px of noise on the inliers: median precision > 0.97 for both estimators at both "
+     "and PoseLib's pipeline's final errors were larger.",
+     "100 scenes per fraction, 1 px of noise on the inliers, each outlier's right pixel uniform over the rectangle "
+     "of the scene's right pixels: median precision > 0.97 for both estimators at both "
      "thresholds; at 4 px median recall > 0.97 and the median errors of PoseLib + least squares and of PoseLib + "
      "least squares + bundle adjustment < 1.2 x the reference's; at 1.96 px median recall < 0.99; the final "
      "rotation error over the reference's, averaged over the fractions, larger at 1.96 px than at 4 px", 100),
