@@ -300,6 +300,29 @@ _FAILURES = {
 }
 
 
+def _judge(a, actual, predicted, cost, size, lam, nu, status, active, ftol, xtol):
+    """The Levenberg-Marquardt rule of :func:`_fit` and :func:`_adjust` for the trial steps of members ``a``:
+    which to take (the mask returned), the damping's change (``lam`` and ``nu``, in place) and which members
+    have settled or are stuck (``status`` and ``active``, in place).  ``actual`` is the decrease of the
+    cost (``-inf`` where the trial pose has no cost), ``predicted`` the decrease the linear model
+    predicts and ``size`` the step's largest component."""
+    q = actual / np.where(predicted > 0, predicted, np.inf)
+    lower = actual >= 0
+    settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (size <= xtol)
+    take = lower & ((q > 1e-4) | settled)
+    t = a[take]
+    lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
+    nu[t] = 2.0
+    lam[a[~take]] *= nu[a[~take]]
+    nu[a[~take]] *= 2.0
+    status[a[settled]] = 0
+    active[a[settled]] = False
+    stuck = ~take & ~settled & (lam[a] > 1e16)
+    status[a[stuck]] = 3
+    active[a[stuck]] = False
+    return take
+
+
 def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     """Levenberg-Marquardt from each start, on flat (m, n, 3) rays and (m, 3), (m, 3, 3) starts.
 
@@ -348,23 +371,10 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
         bn, Rn = _step(b[a], R[a], delta)
         # the trial pose's residuals and Jacobian together: where the step is taken, the Jacobian is ready
         rho_n, J_n, code_n = _terms(l[a], r[a], bn, Rn, weights)
-        ok_n = code_n == 0
-        actual = cost - np.where(ok_n, np.sum(rho_n * rho_n, axis=-1), np.inf)
-        q = actual / np.where(predicted > 0, predicted, np.inf)
-        lower = ok_n & (actual >= 0)
-        settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (np.abs(delta).max(axis=-1) <= xtol)
-        take = lower & ((q > 1e-4) | settled)
+        actual = cost - np.where(code_n == 0, np.sum(rho_n * rho_n, axis=-1), np.inf)
+        take = _judge(a, actual, predicted, cost, np.abs(delta).max(axis=-1), lam, nu, status, active, ftol, xtol)
         t = a[take]
         b[t], R[t], rho[t], J[t] = bn[take], Rn[take], rho_n[take], J_n[take]
-        lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
-        nu[t] = 2.0
-        lam[a[~take]] *= nu[a[~take]]
-        nu[a[~take]] *= 2.0
-        status[a[settled]] = 0
-        active[a[settled]] = False
-        stuck = ~take & ~settled & (lam[a] > 1e16)
-        status[a[stuck]] = 3
-        active[a[stuck]] = False
         moved = t[active[t]]
         iterations[moved] += 1
         active[moved[iterations[moved] > max_iter]] = False
@@ -1187,21 +1197,10 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
         Xn = X[a] + dX
         en, _, _, bad_n = _reprojection(p_l[a], p_r[a], K_l[a], K_r[a], bn, Rn, Xn, jacobian=False)
         actual = cost - np.where(bad_n, np.inf, np.sum(np.where(bad_n[:, None, None], 0.0, en) ** 2, axis=(-2, -1)))
-        q = actual / np.where(predicted > 0, predicted, np.inf)
-        lower = ~bad_n & (actual >= 0)
         size = np.maximum(np.abs(dp).max(-1), (np.abs(dX).max(-1) / np.maximum(1.0, np.abs(X[a]).max(-1))).max(-1))
-        settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (size <= xtol)
-        take = lower & ((q > 1e-4) | settled)
+        take = _judge(a, actual, predicted, cost, size, lam, nu, status, active, ftol, xtol)
         t = a[take]
         b[t], R[t], X[t] = bn[take], Rn[take], Xn[take]
-        lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
-        nu[t] = 2.0
-        lam[a[~take]] *= nu[a[~take]]
-        nu[a[~take]] *= 2.0
-        status[a[settled]] = 0
-        active[a[settled]] = False
-        stuck = ~take & ~settled & (lam[a] > 1e16)
-        status[a[stuck]], active[a[stuck]] = 3, False
         fresh = t[active[t]]
         if fresh.size:
             over = fresh[iterations[fresh] >= max_iter]

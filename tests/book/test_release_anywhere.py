@@ -175,7 +175,7 @@ def test_wheel_holds_the_package_its_name_and_the_book_extra(tmp_path):
     assert ("Name", distribution.DIST) in headers
     assert ("Provides-Extra", distribution.EXTRAS) in headers
     book = [v for k, v in headers if k == "Requires-Dist" and f'extra == "{distribution.EXTRAS}"' in v]
-    assert {re.match(r"[\w-]+", v).group(0) for v in book} == {"sympy", "matplotlib", "opencv-python-headless"}
+    assert {re.match(r"[\w-]+", v).group(0) for v in book} == {"sympy", "matplotlib", "opencv-python-headless", "poselib"}
 
 
 @pytest.mark.parametrize("name", CHAPTERS)
