@@ -73,7 +73,7 @@ def unskew(B, tol=v.DEFAULT_TOL):
     bad = ~(sym <= tol)
     v.require(bad, f"B is not skew-symmetric within tol={tol:g}: |B + B^T| is {v.first(sym, bad):.3g} of its largest "
                    "entry{at}")
-    A = B - 0.5 * (B + ew.transpose(B))       # the skew part; exactly B where B is exactly skew (subnormals kept)
+    A = B - (0.5 * B + 0.5 * ew.transpose(B))   # the skew part, with no overflow; exactly B where B is skew (subnormals kept)
     return np.stack([A[..., 2, 1], A[..., 0, 2], A[..., 1, 0]], -1)
 
 

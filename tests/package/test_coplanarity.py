@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import example, given
 
 import horn
 from conftest import baselines, rotations
@@ -13,6 +13,7 @@ def test_skew_is_the_cross_product(b, v):
 
 
 @given(baselines)
+@example(np.array([1.0, 5e-324, 5e-324]))          # subnormal components: halving them would round them away
 def test_unskew_inverts_skew(b):
     assert np.array_equal(horn.unskew(horn.skew(b)), b)
 
