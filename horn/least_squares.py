@@ -1218,16 +1218,15 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
     """Two-view bundle adjustment: the pose and the points that minimise the reprojection error in pixels.
 
     Minimises ``sum_k |pi(K_l X_k) - p_l,k|^2 + |pi(K_r R^T (X_k - b)) - p_r,k|^2`` over the unit
-    baseline ``b``, the rotation ``R`` and every point ``X_k`` (in left coordinates, so that the
-    left ray of ``X_k`` is ``l_k`` and its right ray ``R^T (X_k - b)`` is ``r_k``, eqs 1-5), with
-    ``pi(x, y, z) = (x/z, y/z)``.  For Gaussian pixel noise of equal variance in every coordinate
+    baseline ``b``, the rotation ``R`` and every point ``X_k`` (in left coordinates, so that for exact
+    data ``X_k`` lies along the left ray ``l_k`` and ``R^T (X_k - b)`` along the right ray ``r_k``,
+    eqs 1-5), with ``pi(x, y, z) = (x/z, y/z)``.  For Gaussian pixel noise of equal variance in every coordinate
     this is the maximum-likelihood estimate.  Each Levenberg-Marquardt iteration eliminates the
     points exactly: the 3x3 blocks of the points are inverted one by one, the 5x5 Schur complement
     gives the step of the pose (two tangent directions of ``b`` and a small rotation, as in
     :func:`relative_orientation`), and each point's step follows from it (chapter 13 derives these
     normal equations).  The points start at the midpoints of the two rays under the start pose.
-    The fit is local: it stays on the side of ``b`` it starts from, and ends at the minimum nearest
-    its start.
+    The fit is local: it stays on the side of ``b`` it starts from, and ends at a local minimum.
 
     Parameters
     ----------
