@@ -134,15 +134,20 @@ def test_least_squares_is_more_accurate_than_the_eight_point_pipeline():
     assert np.median(lsq) < 0.8 * np.median(eight)
 
 
-def test_a_stack_gives_what_each_member_gives():
-    data = [_noisy(seed, 20)[1:] for seed in range(4)]
+@pytest.mark.parametrize("started", [False, True])
+def test_a_stack_gives_exactly_what_each_member_gives(started):
+    """Bit for bit, every field, with and without a start: each member is computed by the operations it
+    would get alone."""
+    data = [_noisy(seed, 20)[1:] for seed in range(8)]
     l, r = np.stack([d[0] for d in data]), np.stack([d[1] for d in data])
-    fit = horn.relative_orientation(l.reshape(2, 2, 20, 3), r.reshape(2, 2, 20, 3))
-    assert fit.b.shape == (2, 2, 3) and fit.residuals.shape == (2, 2, 20) and fit.iterations.shape == (2, 2)
+    start = horn.relative_pose(l, r) if started else (None, None)
+    shape = lambda x: None if x is None else x.reshape((2, 4) + x.shape[1:])
+    fit = horn.relative_orientation(shape(l), shape(r), shape(start[0]), shape(start[1]))
+    assert fit.b.shape == (2, 4, 3) and fit.residuals.shape == (2, 4, 20) and fit.iterations.shape == (2, 4)
     for k, (lk, rk) in enumerate(data):
-        one = horn.relative_orientation(lk, rk)
-        assert np.allclose(one.R, fit.R.reshape(4, 3, 3)[k], atol=1e-12)
-        assert one.iterations == fit.iterations.reshape(4)[k]
+        one = horn.relative_orientation(lk, rk, *(None if x is None else x[k] for x in start))
+        for name in horn.Orientation._fields:
+            assert np.array_equal(getattr(one, name), getattr(fit, name)[np.unravel_index(k, (2, 4))]), name
 
 
 def test_a_given_start_is_used_and_kept_on_its_side():
