@@ -262,8 +262,11 @@ def _terms(l, r, b, R, weights, jacobian=True):
     """The residuals ``t / sqrt(D)`` (or ``t``) and their Jacobian in ``(db1, db2, omega)``, for (m, n, 3) rays.
 
     ``t`` and its derivatives are computed once, and ``D`` and its derivatives from them.
-    Returns ``(rho, J, code)``: ``code`` is 0 for a member whose pairs all have a weight, else the key of
+    Returns ``(rho, J, code, floor)``: ``code`` is 0 for a member whose pairs all have a weight, else the key of
     :data:`_FAILURES` that says why one has none (:func:`_unweighted`); its residuals are then not used.
+    ``floor`` is the rounding level of the member's cost (:func:`_rounding`): each ``t`` is a sum of
+    products of unit vectors, so its rounding is a few ``eps``, and ``rho = t / sqrt(D)`` carries that
+    over ``sqrt(D)`` and the relative rounding of ``D``, ``eps (|b x r'|^2 + |b x l|^2) / D``, half of it.
     """
     t, c, d, rp = _coplanarity(l, r, b, R)
     J = None
@@ -272,7 +275,7 @@ def _terms(l, r, b, R, weights, jacobian=True):
         tangent = lambda g: np.stack([ew.dot(g, u1), ew.dot(g, u2)], -1)
         J = np.concatenate([tangent(c), d], axis=-1)
     if weights == "none":
-        return t, J, np.zeros(t.shape[:-1], dtype=int)
+        return t, J, np.zeros(t.shape[:-1], dtype=int), _rounding(t, 1.0)
     if jacobian:
         D, size, gb, gw = _variance(l, rp, b[..., None, :], t, c, d)
     else:
@@ -284,7 +287,22 @@ def _terms(l, r, b, R, weights, jacobian=True):
     if jacobian:   # d(t / sqrt D) = dt / sqrt D - (t / 2) D^(-3/2) dD
         JD = np.concatenate([tangent(gb), gw], axis=-1)
         J = J / np.sqrt(D)[..., None] - (rho / (2 * D))[..., None] * JD
-    return rho, J, code
+    return rho, J, code, _rounding(rho, 1 / np.sqrt(D) + np.abs(rho) * size / (2 * D))
+
+
+#: The units of rounding each residual is allowed, relative to the terms it is computed from, in
+#: the rounding level of a cost (:func:`_rounding`): a residual is a handful of products and sums.
+ROUNDING = 16
+
+
+def _rounding(residuals, terms):
+    """The rounding level of the cost ``sum residuals^2`` of each member, (m,) for (m, ...) residuals:
+    ``2 sum |residual| ROUNDING eps terms``, ``terms`` (broadcasting against ``residuals``) the size of
+    what each residual is computed from, so that its rounding is at most ``ROUNDING eps terms``.
+    Below it, two costs cannot be told apart: :func:`_judge` counts a fit whose decrease and predicted
+    decrease are both below it as converged."""
+    axes = tuple(range(1, np.ndim(residuals)))
+    return 2 * ROUNDING * np.finfo(float).eps * np.sum(np.abs(residuals) * terms, axis=axes)
 
 
 #: Why a fit of one start failed, by the status code :func:`_fit` gives it (0 is success).
@@ -300,15 +318,26 @@ _FAILURES = {
 }
 
 
-def _judge(a, actual, predicted, cost, size, lam, nu, status, active, ftol, xtol):
+def _judge(a, actual, predicted, cost, floor, size, lam, nu, status, active, ftol, xtol):
     """The Levenberg-Marquardt rule of :func:`_fit` and :func:`_adjust` for the trial steps of members ``a``:
     which to take (the mask returned), the damping's change (``lam`` and ``nu``, in place) and which members
     have settled or are stuck (``status`` and ``active``, in place).  ``actual`` is the decrease of the
     cost (``-inf`` where the trial pose has no cost), ``predicted`` the decrease the linear model
-    predicts and ``size`` the step's largest component."""
+    predicts, ``floor`` the rounding level of the cost (:func:`_rounding`) and ``size`` the step's
+    largest component.
+
+    A member has settled when the step is at most ``xtol``, or when the decrease and the predicted
+    decrease are both at most ``max(ftol cost, floor)`` in size, whether or not the step lowered the
+    cost (MINPACK's test, which takes ``|actual|``): a step that raises the cost by no more than
+    that, where the model predicted no more, leaves nothing to gain that the cost could show, and
+    the pose stays where it was.  Below ``floor`` two costs differ only by their rounding, so a fit
+    that has reached it ends as converged on every machine, however its last digits fall.  A member
+    is stuck (status 3) only when the damping passes 1e16 with steps whose decrease the model
+    predicts above that level and none lowers the cost."""
     q = actual / np.where(predicted > 0, predicted, np.inf)
     lower = actual >= 0
-    settled = lower & (actual <= ftol * cost) & (predicted <= ftol * cost) | (size <= xtol)
+    level = np.maximum(ftol * cost, floor)
+    settled = (np.abs(actual) <= level) & (predicted <= level) | (size <= xtol)
     take = lower & ((q > 1e-4) | settled)
     t = a[take]
     lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
@@ -344,7 +373,7 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     lam, nu = np.full(m, 1e-3), np.full(m, 2.0)
     iterations = np.ones(m, dtype=int)
     status = np.full(m, 4)
-    rho, J, code = _terms(l, r, b, R, weights)
+    rho, J, code, floor = _terms(l, r, b, R, weights)
     status[code != 0] = code[code != 0]
     active = code == 0
     while active.any():
@@ -370,11 +399,12 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
         predicted = -(2 * np.sum(g * delta, axis=-1) + np.sum(delta * np.matmul(H, delta[..., None])[..., 0], axis=-1))
         bn, Rn = _step(b[a], R[a], delta)
         # the trial pose's residuals and Jacobian together: where the step is taken, the Jacobian is ready
-        rho_n, J_n, code_n = _terms(l[a], r[a], bn, Rn, weights)
+        rho_n, J_n, code_n, floor_n = _terms(l[a], r[a], bn, Rn, weights)
         actual = cost - np.where(code_n == 0, np.sum(rho_n * rho_n, axis=-1), np.inf)
-        take = _judge(a, actual, predicted, cost, np.abs(delta).max(axis=-1), lam, nu, status, active, ftol, xtol)
+        take = _judge(a, actual, predicted, cost, np.maximum(floor[a], floor_n), np.abs(delta).max(axis=-1),
+                      lam, nu, status, active, ftol, xtol)
         t = a[take]
-        b[t], R[t], rho[t], J[t] = bn[take], Rn[take], rho_n[take], J_n[take]
+        b[t], R[t], rho[t], J[t], floor[t] = bn[take], Rn[take], rho_n[take], J_n[take], floor_n[take]
         moved = t[active[t]]
         iterations[moved] += 1
         active[moved[iterations[moved] > max_iter]] = False
@@ -537,7 +567,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
     Raises
     ------
     ValueError
-        For bad rays (as :func:`horn.eight_point`), fewer than 5 ray pairs, a zero start baseline
+        For bad rays (as :func:`horn.eight_point`), fewer than 5 ray pairs (8 without a start), a zero start baseline
         or a start rotation that is not a rotation, a pair along the baseline
         (:func:`horn_weights`), a system that does not fix the pose, or a member that does not
         converge; naming the member.
@@ -561,6 +591,10 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         raise ValueError("give both b0 and R0, or neither")
     l, r = v.unit(l), v.unit(r)
     if b0 is None:
+        if n < 8:
+            raise ValueError(f"without a start, relative_orientation needs at least 8 ray pairs, got {n}: its starts "
+                             f"come from the eight-point estimate; give a start b0, R0 (5 to 7 pairs can have "
+                             f"several exact poses, up to 10 for 5 pairs, and a fit ends at one of them)")
         lead = l.shape[:-2]
         b, R, tried = _starts(l, r)
     else:
@@ -1114,6 +1148,19 @@ def _reprojection(p_l, p_r, K_l, K_r, b, R, X, jacobian=True):
     return e, JX, Jp, bad.any(-1)
 
 
+def _positive_definite(V):
+    """Whether each symmetric 3x3 block of ``V`` (..., 3, 3) is positive definite beyond rounding: its
+    diagonal positive and the determinant of ``V`` scaled to a unit diagonal above 1e-14 (the scaled
+    determinant is at most the smallest scaled eigenvalue times 9/4).  Elementwise arithmetic only,
+    so that the answer does not depend on the machine's LAPACK."""
+    d = np.diagonal(V, 0, -2, -1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = 1 / np.sqrt(d)
+        a, b, c = V[..., 0, 1] * s[..., 0] * s[..., 1], V[..., 0, 2] * s[..., 0] * s[..., 2], V[..., 1, 2] * s[..., 1] * s[..., 2]
+        det = 1 + 2 * a * b * c - a * a - b * b - c * c
+    return (d > 0).all(-1) & (det > 1e-14)
+
+
 def _normal_step(e, JX, Jp, lam):
     """The damped Gauss-Newton step of the pose and of every point, the points eliminated.
 
@@ -1134,7 +1181,7 @@ def _normal_step(e, JX, Jp, lam):
     finite = lambda x, axes: np.isfinite(x).all(axis=axes)
     singular = ~(finite(Ud, (-2, -1)) & finite(Vd, (-3, -2, -1)) & finite(W, (-3, -2, -1))
                  & finite(g_p, -1) & finite(g_X, (-2, -1)))
-    singular |= ~(np.linalg.det(np.where(singular[:, None, None, None], np.eye(3), Vd)) > 0).all(-1)
+    singular |= ~_positive_definite(np.where(singular[:, None, None, None], np.eye(3), Vd)).all(-1)
     Vd = np.where(singular[:, None, None, None], np.eye(3), Vd)
     Y = np.linalg.solve(Vd, np.concatenate([np.swapaxes(W, -1, -2), g_X[..., None]], -1))  # V^-1 [W^T, g]
     S = Ud - np.matmul(W, Y[..., :5]).sum(-3)
@@ -1176,6 +1223,10 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
     e, JX, Jp, bad = _reprojection(p_l, p_r, K_l, K_r, b, R, X)
     status[bad], active[bad] = 5, False
     iterations[:] = 1
+    # a reprojection error is a difference of pixels, each the sum of f x / z and the principal point
+    centre = np.abs(np.concatenate([K_l[:, :2, 2], K_r[:, :2, 2]], -1))[:, None, :]
+    pixels = np.abs(np.concatenate([p_l, p_r], -1)) + centre
+    floor = lambda e, a: _rounding(e, pixels[a] + np.abs(e))
     while active.any():
         a = np.flatnonzero(active)
         ea, cost = e[a], np.sum(e[a] ** 2, axis=(-2, -1))
@@ -1185,8 +1236,15 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
                             np.abs(g_X / np.sqrt(np.where(dV > 0, dV, 1.0))).max((-2, -1)))
         cosine = cosine / np.sqrt(np.where(cost > 0, cost, 1.0))
         done = ~singular & ((cost == 0) | (cosine <= gtol))
-        status[a[singular]], status[a[done]] = 2, 0
-        active[a[singular | done]] = False
+        # damped normal equations that rounding leaves not positive definite (a far point's block, whose
+        # smallest eigenvalue is near the damping): more damping, as for a refused step; singular only
+        # when the damping passes 1e16 and they still are
+        more = a[singular]
+        lam[more] *= nu[more]
+        nu[more] *= 2.0
+        hopeless = more[lam[more] > 1e16]
+        status[hopeless], status[a[done]] = 2, 0
+        active[hopeless] = active[a[done]] = False
         keep = ~(singular | done)
         a, dp, dX, cost = a[keep], dp[keep], dX[keep], cost[keep]
         if not a.size:
@@ -1198,7 +1256,8 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
         en, _, _, bad_n = _reprojection(p_l[a], p_r[a], K_l[a], K_r[a], bn, Rn, Xn, jacobian=False)
         actual = cost - np.where(bad_n, np.inf, np.sum(np.where(bad_n[:, None, None], 0.0, en) ** 2, axis=(-2, -1)))
         size = np.maximum(np.abs(dp).max(-1), (np.abs(dX).max(-1) / np.maximum(1.0, np.abs(X[a]).max(-1))).max(-1))
-        take = _judge(a, actual, predicted, cost, size, lam, nu, status, active, ftol, xtol)
+        level = np.maximum(floor(e[a], a), np.where(bad_n, 0.0, floor(np.where(bad_n[:, None, None], 0.0, en), a)))
+        take = _judge(a, actual, predicted, cost, level, size, lam, nu, status, active, ftol, xtol)
         t = a[take]
         b[t], R[t], X[t] = bn[take], Rn[take], Xn[take]
         fresh = t[active[t]]

@@ -633,3 +633,68 @@ def test_bundle_adjust_names_the_member_that_fails_and_keeps_its_inputs():
         horn.bundle_adjust(np.stack([p_l, p_l]), np.stack([p_l, p_r]), K, b0=b0, R0=np.eye(3))
     horn.bundle_adjust(p_l, p_r, K)
     assert all(np.array_equal(a, b) for a, b in zip((p_l, p_r, K), copies))
+
+
+PERTURBED_FITS = r"""
+import json, runpy, sys
+import numpy as np
+runpy.run_path(sys.argv[1])                 # every BLAS/LAPACK result moves by a few ulps from here on
+import horn
+f = 1000.0
+K = np.array([[f, 0.0, 320.0], [0.0, f, 240.0], [0.0, 0.0, 1.0]])
+rng = np.random.default_rng(int(sys.argv[2]))
+scenes = [horn.synthetic_scene(rng, 50) for _ in range(1000)]
+sigma = np.resize([0.5, 1.0, 2.0], 1000)[:, None, None]
+p_l = np.stack([horn.pixels_from_rays(s.l, K) for s in scenes]) + sigma * rng.normal(size=(1000, 50, 2))
+p_r = np.stack([horn.pixels_from_rays(s.r, K) for s in scenes]) + sigma * rng.normal(size=(1000, 50, 2))
+l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)
+b8, R8 = horn.relative_pose(l, r)
+fits = {"relative_orientation": lambda: horn.relative_orientation(l, r),
+        "bundle_adjust": lambda: horn.bundle_adjust(p_l, p_r, K, b0=b8, R0=R8),
+        "horn_iterate": lambda: horn.horn_iterate(l, r, b8, R8),
+        "horn_relative_orientation": lambda: horn.horn_relative_orientation(l, r, R0=R8)}
+raised = {}
+for name, fit in fits.items():
+    try:
+        fit()
+    except ValueError as e:
+        raised[name] = str(e)
+print(json.dumps(raised))
+"""
+
+
+@pytest.mark.parametrize("shift", [0, 3])
+def test_no_fit_of_1000_ordinary_scenes_raises_when_the_linear_algebra_rounds_otherwise(shift):
+    """The four fits of 1000 noisy scenes (50 points, 0.5 to 2 px) with every BLAS/LAPACK result moved
+    by 1-3 ulps (tools/perturb_blas.py, the perturbed pass's wrapping, its pattern shifted by ``shift``):
+    a fit that reaches its rounding floor ends as converged, whatever its last digits."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    tool = Path(__file__).resolve().parents[2] / "tools" / "perturb_blas.py"
+    run = subprocess.run([sys.executable, "-c", PERTURBED_FITS, str(tool), str(37 + shift)], capture_output=True,
+                         text=True, env={**__import__("os").environ, "HORN_PERTURB_SHIFT": str(shift)})
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout) == {}
+
+
+def test_a_refused_step_at_the_rounding_floor_ends_the_fit_as_converged():
+    """MINPACK's test on the size of the decrease: a step that raises the cost by less than its rounding, where the model
+    predicted no more, settles (status 0) and is not taken; one that raises it by more is refused and,
+    once the damping passes 1e16, is stuck (status 3)."""
+    a = np.arange(2)
+    cost, floor = np.full(2, 100.0), np.full(2, 1e-11)
+    lam, nu, status, active = np.full(2, 1e17), np.full(2, 2.0), np.full(2, 4), np.ones(2, dtype=bool)
+    take = horn.least_squares._judge(a, np.array([-5e-12, -1e-6]), np.array([-2e-12, 1e-12]), cost, floor,
+                                     np.full(2, 1e-8), lam, nu, status, active, 1e-30, 1e-30)
+    assert not take.any() and status.tolist() == [0, 3] and not active.any()
+
+
+@pytest.mark.parametrize("n", [5, 6, 7])
+def test_fewer_than_8_pairs_without_a_start_are_refused_and_fit_from_a_start(n):
+    s = horn.synthetic_scene(3, n)
+    with pytest.raises(ValueError, match=f"needs at least 8 ray pairs, got {n}: .*give a start b0, R0"):
+        horn.relative_orientation(s.l, s.r)
+    fit = horn.relative_orientation(s.l, s.r, b0=s.b + [0.02, 0.0, 0.0], R0=s.R)
+    assert np.allclose(fit.b, _unit(s.b), atol=1e-9) and np.abs(fit.residuals).max() < 1e-12
