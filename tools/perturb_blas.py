@@ -14,7 +14,10 @@ that prints what they compute must use ``np.matmul`` or ``horn``'s own kernels i
 
 The magnitude of a product (``matmul`` and the like) is the product of its operands' largest
 entries; of a determinant, the matrix's largest entry to the n-th power; of any other result,
-its own largest entry.  Each wrapped call that returns floats adds one to a count, written to
+its own largest entry.  For a stack of matrices (``matmul`` of two arrays of at least two axes, or
+a ``numpy.linalg`` function of a stack), each member has its own magnitude, from its own entries:
+a batched product or solve rounds each member on its own, so the error of a small member of the
+stack is no larger for the large members beside it.  Each wrapped call that returns floats adds one to a count, written to
 ``$HORN_PERTURB_LOG/<pid>.json`` at start-up and as it grows (a kernel may be killed rather than
 shut down), so that the pass can tell that the wrapping was in force.
 """
@@ -26,6 +29,8 @@ import numpy as np
 
 EPS = np.finfo(np.float64).eps
 PATTERN = np.array([1.0, -2.0, 3.0, -1.0, 2.0, -3.0])   # ulps, by flat index: never zero
+#: ``HORN_PERTURB_SHIFT`` shifts the pattern along the flat index (a second machine's rounding)
+SHIFT = int(os.environ.get("HORN_PERTURB_SHIFT", "0"))
 COUNTS = {}
 
 PRODUCTS = {"matmul", "dot", "vdot", "inner", "tensordot", "einsum", "vecdot", "multi_dot",
@@ -41,6 +46,31 @@ def _largest(a):
     return float(np.max(np.abs(a)))
 
 
+def _member_largest(a, lead):
+    """The largest ``|a|`` of each member of a stack with ``lead`` leading axes, shaped to broadcast."""
+    a = np.abs(np.asarray(a))
+    axes = tuple(range(lead, a.ndim))
+    return np.max(a, axis=axes, keepdims=True) if axes else a
+
+
+def _stacked(y, a):
+    """The number of stack axes that a result ``y`` shares with a stack of matrices ``a``, or 0."""
+    a = np.asarray(a)
+    if a.dtype.kind not in "fc" or a.ndim < 3 or not hasattr(y, "shape"):
+        return 0
+    lead = a.ndim - 2
+    return lead if np.ndim(y) >= lead and np.shape(y)[:lead] == a.shape[:lead] else 0
+
+
+def _own_magnitude(y, a):
+    """A result's own largest entry: per member where ``y`` is a stack like the matrices ``a``."""
+    lead = _stacked(y, a)
+    if not lead:
+        return _own(y)
+    m = _member_largest(y, lead)
+    return np.where(m > 0, m, 1.0)
+
+
 def _nudge(y, magnitude, name):
     """``y`` moved by 1-3 ulps of ``magnitude`` (an array broadcasting against ``y``, or a float)."""
     if isinstance(y, (list, tuple)) or not hasattr(y, "dtype") and not isinstance(y, float):
@@ -52,7 +82,7 @@ def _nudge(y, magnitude, name):
     total = sum(COUNTS.values())
     if total & (total - 1) == 0:          # 1, 2, 4, 8, ...: cheap, and the kernel may be killed
         _report()
-    k = (np.arange(arr.size) + COUNTS[name]) % len(PATTERN)
+    k = (np.arange(arr.size) + COUNTS[name] + SHIFT) % len(PATTERN)
     with np.errstate(all="ignore"):
         moved = arr + (PATTERN[k].reshape(arr.shape) * EPS * magnitude).astype(arr.dtype)
     moved = np.where(np.isfinite(moved), moved, arr)     # inf and NaN stay what they were
@@ -74,6 +104,11 @@ def _wrap(name, f):
             operands = list(args[1:])
         if name == "multi_dot":
             operands = list(args[0])
+        if name == "matmul" and len(operands) == 2 and min(np.ndim(a) for a in operands) >= 2 and np.ndim(y) > 2:
+            lead = np.ndim(y) - 2                      # each member's product from its own operands
+            A, B = (np.broadcast_to(np.abs(np.asarray(a)), np.shape(y)[:-2] + np.shape(a)[-2:]) for a in operands)
+            magnitude = _member_largest(A, lead) * _member_largest(B, lead)
+            return _nudge(y, np.where(magnitude > 0, magnitude, _own(y)), name)
         magnitude = 1.0
         for a in operands:
             magnitude *= _largest(a)
@@ -94,10 +129,11 @@ def _wrap(name, f):
 
     def other(*args, **kwargs):
         y = f(*args, **kwargs)
+        a = args[0] if args else None
         if isinstance(y, tuple):
-            parts = [_nudge(p, _own(p), name) for p in y]
+            parts = [_nudge(p, _own_magnitude(p, a), name) for p in y]
             return type(y)(*parts) if hasattr(y, "_fields") else tuple(parts)
-        return _nudge(y, _own(y), name)
+        return _nudge(y, _own_magnitude(y, a), name)
 
     wrapper = {"det": determinant, "slogdet": slogdet}.get(name, product if name in PRODUCTS else other)
     wrapper.__name__ = wrapper.__qualname__ = name

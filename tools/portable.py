@@ -109,9 +109,10 @@ def reduced_simd():
 
 def opencv_targets():
     """OpenCV's SIMD dispatch targets that this CPU has, beyond its build's baseline: the names
-    ``cv2.getCPUFeaturesLine()`` marks with a star."""
+    ``cv2.getCPUFeaturesLine()`` marks with a star, less those it also marks with a question mark
+    (built, but not on this CPU: OpenCV refuses to switch those off, as unknown)."""
     import cv2
-    return [word[1:] for word in cv2.getCPUFeaturesLine().split() if word.startswith("*")]
+    return [word[1:] for word in cv2.getCPUFeaturesLine().split() if word.startswith("*") and not word.endswith("?")]
 
 
 def opencv_baseline():

@@ -52,6 +52,29 @@ def test_perturbation_moves_blas_results_and_exact_zeros_by_a_few_ulps():
     assert got["int_dot"] == "np.int64(5)"          # integers are exact and stay so
 
 
+MEMBERS = r"""
+import runpy, json, numpy as np
+runpy.run_path(%r)
+A = np.stack([np.eye(3) * 1e-6, np.eye(3) * 1e6])               # a small member beside a large one
+x = np.ones((2, 3, 1))
+out = {"matmul": np.abs(np.matmul(A, x) - np.matmul.__wrapped__(A, x))[:, :, 0].max(axis=-1).tolist(),
+       "solve": np.abs(np.linalg.solve(A, x) - np.linalg.solve.__wrapped__(A, x))[:, :, 0].max(axis=-1).tolist()}
+print(json.dumps(out))
+"""
+
+
+def test_each_member_of_a_stack_moves_by_ulps_of_its_own_size():
+    """A batched product or solve rounds each member on its own: the small member of a stack moves by
+    ulps of its own entries, not of the large member's (1e12 times larger)."""
+    code = MEMBERS % str(ROOT / "tools" / "perturb_blas.py")
+    got = json.loads(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout)
+    eps = 2.0**-52
+    for name, (small, large) in got.items():
+        size = {"matmul": (1e-6, 1e6), "solve": (1e6, 1e-6)}[name]
+        # 1-3 ulps of the member's size, and the rounding of the moved result: at most 4
+        assert 0 < small <= 4 * eps * size[0] and 0 < large <= 4 * eps * size[1], (name, small, large)
+
+
 def test_reduced_simd_switches_off_only_dispatch_targets_of_this_cpu():
     from numpy._core import _multiarray_umath as m
     targets = portable.dispatch_targets()
@@ -63,8 +86,11 @@ def test_reduced_simd_switches_off_only_dispatch_targets_of_this_cpu():
 def test_opencv_baseline_switches_off_only_what_this_cpu_dispatches_to_and_opencv_knows():
     import cv2
     targets = portable.opencv_targets()
-    baseline = [w for w in cv2.getCPUFeaturesLine().split() if not w.startswith("*")]
+    words = cv2.getCPUFeaturesLine().split()
+    baseline = [w for w in words if not w.startswith("*")]
     assert not set(targets) & set(baseline)
+    assert not [t for t in targets if t.endswith("?")]     # built for, but not on this CPU
+    assert set(targets) == {w[1:] for w in words if w.startswith("*") and not w.endswith("?")}
     run = subprocess.run([sys.executable, "-c", "import cv2"], capture_output=True, text=True,
                          env=dict(os.environ, OPENCV_CPU_DISABLE=",".join(targets)))
     assert "unknown CPU feature" not in run.stderr, run.stderr
