@@ -743,7 +743,7 @@ MEASURED = _measured(
      "0.1 deg and the baseline within 0.5 deg, and least squares on the same inliers gave the same rotation "
      "and baseline errors as without the turn.",
      "one image pair: rotation error < 0.1 deg and baseline error < 0.5 deg for each of the four; the same-"
-     "inlier rotation and baseline errors equal to < 1e-9 deg", 1),
+     "inlier rotation and baseline errors equal to < 2e-4 deg, the margin the fits' stopping rule (ftol) allows", 1),
 )
 
 
