@@ -122,8 +122,8 @@ def _entries(expr, what="is_zero"):
                      "a Python number or string proves nothing")
 
 
-def _fraction(e):
-    """Numerator and denominator of one entry over a common denominator, refusing a zero denominator."""
+def _refuse(e):
+    """Refuse an entry outside the class that :func:`is_zero` decides, or with a zero denominator in sight."""
     if e.has(sp.Float):
         raise ValueError(f"a floating-point number takes part in {e}; proofs must be exact: "
                          "write 1/2 as sp.Rational(1, 2), or convert with sp.nsimplify(x, rational=True)")
@@ -135,10 +135,42 @@ def _fraction(e):
         if power.exp.is_negative and sp.expand(power.base) == 0:
             raise ValueError(f"a denominator is identically zero ({power.base}): the expression is 0/0 "
                              "and proves nothing")
+
+
+def _fraction(e):
+    """Numerator and denominator of one entry over a common denominator, refusing a zero denominator."""
+    _refuse(e)
     num, den = sp.fraction(sp.together(e))
     if sp.expand(den) == 0:
         raise ValueError(f"the common denominator of {e} is identically zero: 0/0 proves nothing")
     return num, den
+
+
+def _in_ring(e, gens):
+    """Numerator and denominator of a rational expression ``e`` as polynomials of sympy's sparse ring
+    (``gens`` maps each symbol to its generator): sums and products multiplied out term by term, the
+    denominators multiplied together (no gcd is taken, so nothing is cancelled)."""
+    one = next(iter(gens.values())).ring.one if gens else None
+    if e.is_Symbol:
+        return gens[e], one
+    if e.is_Rational:
+        return one * e.p, one * e.q
+    if e.is_Add or e.is_Mul:
+        parts = [_in_ring(a, gens) for a in e.args]
+        num, den = parts[0]
+        for n, d in parts[1:]:
+            if e.is_Mul:
+                num, den = num * n, den * d
+            elif d == den:
+                num = num + n
+            else:
+                num, den = num * d + n * den, den * d
+        return num, den
+    if e.is_Pow and e.exp.is_Integer:
+        n, d = _in_ring(e.base, gens)
+        k = int(e.exp)
+        return (n**k, d**k) if k >= 0 else (d**-k, n**-k)
+    raise ValueError(f"{e} is not a rational function of its symbols with rational coefficients")
 
 
 def is_zero(expr):
@@ -147,8 +179,11 @@ def is_zero(expr):
     Decides exactly this class: entries that are rational functions of real symbols with
     rational coefficients (sums, products, integer powers and quotients of symbols and
     rationals; no floats, no ``sqrt``, no functions).  Each entry is brought over a common
-    denominator (``together``) and its numerator expanded: the entry is identically zero
-    exactly when that polynomial has no terms.  No heuristic simplification takes part.
+    denominator in the ring of polynomials with rational coefficients (sympy's sparse
+    polynomials: every product multiplied out, the denominators multiplied together): the
+    entry is identically zero exactly when that numerator has no terms.  No heuristic
+    simplification takes part, and no cancellation either, so that a denominator found
+    identically zero (0/0) is refused, never cancelled away.
 
     An identity so decided holds wherever its denominators do not vanish.  ``is_zero`` refuses
     (``ValueError``) what it cannot decide soundly: a denominator that is identically zero (so
@@ -169,9 +204,20 @@ def is_zero(expr):
     ...
     ValueError: a denominator is identically zero (...): the expression is 0/0 and proves nothing
     """
-    for e in _entries(expr):
-        num, _ = _fraction(e)
-        if sp.expand(num) != 0:
+    entries = _entries(expr)
+    for e in entries:
+        _refuse(e)
+    symbols = sorted(set().union(*(e.free_symbols for e in entries)), key=str)
+    gens = dict(zip(symbols, sp.polys.rings.ring(symbols, sp.QQ)[1:])) if symbols else {}
+    for e in entries:
+        if not symbols:                                   # a rational number
+            if e != 0:
+                return False
+            continue
+        num, den = _in_ring(e, gens)
+        if not den:
+            raise ValueError(f"the common denominator of {e} is identically zero: 0/0 proves nothing")
+        if num:
             return False
     return True
 
