@@ -30,7 +30,10 @@ def build_wheel(dest):
     Offline and quick: no build isolation (setuptools and wheel come from the running environment)
     and no dependencies.  The build runs on a copy of what the wheel is made of (``pyproject.toml``,
     the README it names, the ``horn`` package), so that it leaves no ``build/`` or ``*.egg-info``
-    in the checkout and two builds at the same time do not share a build folder."""
+    in the checkout and two builds at the same time do not share a build folder.  A process that
+    builds again from the same sources (``make assignments`` run twice, the tests' mid-term rebuild)
+    gets a copy of the wheel it built before: the key is the content of every file it is made of."""
+    import hashlib
     import shutil
     import subprocess
     import sys
@@ -40,6 +43,13 @@ def build_wheel(dest):
     root = Path(__file__).resolve().parent.parent
     dest = Path(dest).resolve()
     dest.mkdir(parents=True, exist_ok=True)
+    sources = [root / "pyproject.toml", root / "README.md"] + sorted(
+        p for p in (root / "horn").rglob("*") if p.is_file() and "__pycache__" not in p.parts and p.suffix != ".pyc")
+    key = hashlib.sha256(b"".join(str(p.relative_to(root)).encode() + b"\0" + p.read_bytes() for p in sources)).hexdigest()
+    if key in _BUILT:
+        name, content = _BUILT[key]
+        (dest / name).write_bytes(content)
+        return dest / name
     with tempfile.TemporaryDirectory() as tmp:
         project = Path(tmp) / "project"
         project.mkdir()
@@ -57,4 +67,9 @@ def build_wheel(dest):
             raise RuntimeError(f"building the wheel of {DIST} made {[w.name for w in wheels]}, not one wheel")
         target = dest / wheels[0].name
         shutil.copy(wheels[0], target)
+        _BUILT[key] = (wheels[0].name, wheels[0].read_bytes())
     return target
+
+
+#: The wheels this process built, ``(file name, bytes)`` by the hash of their sources (:func:`build_wheel`).
+_BUILT = {}
