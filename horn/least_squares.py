@@ -552,7 +552,13 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
     max_iter : int
         Iterations (the start and each step taken that did not end the fit) allowed before a member that has not converged raises.
     ftol : float
-        Converged when a step lowers the cost by at most this fraction of it, and predicted no more.
+        Converged when a step changes the cost by at most this fraction of it, up or down, and the
+        linear model predicted no more (MINPACK's test; a step that raised the cost is not taken).
+        Below the cost's rounding level the fraction is that level instead: the rounding of each
+        residual, a few ``eps`` over ``sqrt(D_k)``, summed into the cost.  So a fit that has reached
+        the rounding floor, where no step can show a lower cost, ends as converged on every machine;
+        ``tests/package/test_least_squares.py`` fits 1000 scenes with every BLAS/LAPACK result moved
+        by 1-3 ulps and none raises.
     gtol : float
         Converged when the cosine of the angle between the residual vector and every column of
         the Jacobian is at most this: the cost is stationary to that precision.
@@ -1301,7 +1307,11 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
         Iterations (the start and each step taken that did not end the fit) allowed before a member that has not converged raises.
     ftol, gtol, xtol : float
         The stopping tests of :func:`relative_orientation`; a point's step counts relative to the
-        size of the point where that is above 1.
+        size of the point where that is above 1.  The rounding level that stands in for ``ftol``
+        where it is larger is that of pixels: a few ``eps`` of each pixel and principal point, over
+        every reprojection error.  Normal equations that rounding leaves not positive definite
+        (the 3x3 block of a far point, whose smallest eigenvalue lies near the damping) get more
+        damping, as a refused step does; they count as singular only once the damping passes 1e16.
 
     Returns
     -------

@@ -39,7 +39,9 @@ def test_exact_rays_give_the_pose_and_zero_residuals(seed):
 def test_agrees_with_scipy_least_squares_on_the_same_cost(seed, weights):
     """scipy's Levenberg-Marquardt from the same closed-form start, on t / sqrt(D) (or t), D a function of the pose."""
     s, l, r = _noisy(seed)
-    fit = horn.relative_orientation(l, r, weights=weights)
+    # both to their rounding floor: with the default ftol = 1e-10 the fit may stop up to sqrt(ftol (n - 5)),
+    # 6e-5, standard errors (about 1e-3 here) from the minimum, above the 1e-8 asserted
+    fit = horn.relative_orientation(l, r, weights=weights, ftol=1e-15, gtol=1e-15, xtol=1e-15)
     lu, ru = _unit(l), _unit(r)
     b0, R0 = horn.relative_pose(l, r)
     u1 = _unit(np.cross(b0, [1.0, 0.0, 0.0]))
@@ -698,3 +700,31 @@ def test_fewer_than_8_pairs_without_a_start_are_refused_and_fit_from_a_start(n):
         horn.relative_orientation(s.l, s.r)
     fit = horn.relative_orientation(s.l, s.r, b0=s.b + [0.02, 0.0, 0.0], R0=s.R)
     assert np.allclose(fit.b, _unit(s.b), atol=1e-9) and np.abs(fit.residuals).max() < 1e-12
+
+
+def test_bundle_adjust_meets_a_block_that_rounding_leaves_indefinite_with_more_damping(monkeypatch):
+    """A point's damped 3x3 block that tests not positive definite (as rounding can leave a far
+    point's) makes the step refused, not the fit: with the test failing once, the fit ends where it
+    ends without it; failing always, the normal equations are singular once the damping passes 1e16."""
+    _, p_l, p_r = _pixels(8, 20, 1.0)
+    expected = horn.bundle_adjust(p_l, p_r, K)
+    real = horn.least_squares._positive_definite
+    calls = []
+
+    def once(V):
+        calls.append(1)
+        return real(V) & (len(calls) > 1)
+    monkeypatch.setattr(horn.least_squares, "_positive_definite", once)
+    fit = horn.bundle_adjust(p_l, p_r, K)
+    # the two take other paths and stop by the rule ftol = 1e-12: each lies within sqrt(ftol (n - 5)),
+    # under 1e-5, standard errors (about 1e-3 here, for 1 px of noise) of the minimum
+    assert np.abs(fit.R - expected.R).max() < 2e-8 and np.abs(fit.b - expected.b).max() < 2e-8
+    monkeypatch.setattr(horn.least_squares, "_positive_definite", lambda V: np.zeros(V.shape[:-2], dtype=bool))
+    with pytest.raises(ValueError, match="normal equations are singular"):
+        horn.bundle_adjust(p_l, p_r, K)
+
+
+def test_positive_definite_blocks_are_told_from_singular_and_indefinite_ones():
+    V = np.array([np.eye(3), np.diag([1.0, 1.0, 0.0]), np.diag([1.0, 1.0, -1.0]), [[1, 1, 0], [1, 1, 0], [0, 0, 1.0]],
+                  np.diag([1e6, 1e-6, 1.0])])
+    assert horn.least_squares._positive_definite(V).tolist() == [True, False, False, False, True]
