@@ -292,17 +292,20 @@ def _terms(l, r, b, R, weights, jacobian=True):
 
 #: The units of rounding each residual is allowed, relative to the terms it is computed from, in
 #: the rounding level of a cost (:func:`_rounding`): a residual is a handful of products and sums.
-ROUNDING = 16
+ROUNDING = 4
 
 
 def _rounding(residuals, terms):
     """The rounding level of the cost ``sum residuals^2`` of each member, (m,) for (m, ...) residuals:
-    ``2 sum |residual| ROUNDING eps terms``, ``terms`` (broadcasting against ``residuals``) the size of
-    what each residual is computed from, so that its rounding is at most ``ROUNDING eps terms``.
-    Below it, two costs cannot be told apart: :func:`_judge` counts a fit whose decrease and predicted
-    decrease are both below it as converged."""
+    ``2 ROUNDING eps sqrt(sum (|residual| terms)^2)``, ``terms`` (broadcasting against ``residuals``)
+    the size of what each residual is computed from, so that its rounding is about ``ROUNDING eps
+    terms``.  The roundings of the residuals have random signs, so they add as a root sum of
+    squares, not as a sum (which is hundreds of times larger than what a float64 cost differs from
+    a long double one, measured on 50-point problems).  Two costs closer than this differ by their
+    rounding: :func:`_judge` counts a fit whose decrease and predicted decrease are both within it
+    as converged."""
     axes = tuple(range(1, np.ndim(residuals)))
-    return 2 * ROUNDING * np.finfo(float).eps * np.sum(np.abs(residuals) * terms, axis=axes)
+    return 2 * ROUNDING * np.finfo(float).eps * np.sqrt(np.sum((np.abs(residuals) * terms) ** 2, axis=axes))
 
 
 #: Why a fit of one start failed, by the status code :func:`_fit` gives it (0 is success).
@@ -328,12 +331,12 @@ def _judge(a, actual, predicted, cost, floor, size, lam, nu, status, active, fto
 
     A member has settled when the step is at most ``xtol``, or when the decrease and the predicted
     decrease are both at most ``max(ftol cost, floor)`` in size, whether or not the step lowered the
-    cost (MINPACK's test, which takes ``|actual|``): a step that raises the cost by no more than
-    that, where the model predicted no more, leaves nothing to gain that the cost could show, and
-    the pose stays where it was.  Below ``floor`` two costs differ only by their rounding, so a fit
-    that has reached it ends as converged on every machine, however its last digits fall.  A member
-    is stuck (status 3) only when the damping passes 1e16 with steps whose decrease the model
-    predicts above that level and none lowers the cost."""
+    cost (as MINPACK's ftol test, which takes ``|actual|``): a step that raises the cost by no more
+    than that, where the model predicted no more, leaves nothing to gain that the cost could show,
+    and the pose stays where it was.  Within ``floor`` two costs differ only by their rounding, so a
+    fit that has reached it ends as converged on every machine, however its last digits fall.  A
+    member is stuck (status 3) when the damping passes 1e16 and no step has lowered the cost or
+    settled."""
     q = actual / np.where(predicted > 0, predicted, np.inf)
     lower = actual >= 0
     level = np.maximum(ftol * cost, floor)
@@ -360,8 +363,9 @@ def _fit(l, r, b, R, weights, max_iter, ftol, gtol, xtol):
     the actual to the predicted decrease, and after one that does not it grows by ``nu``, which
     doubles at each refusal in a row (Nielsen's schedule: it neither crawls nor oscillates).  A
     member has converged when the cosine between the residuals and every column of ``J`` is at
-    most ``gtol`` (the gradient test of MINPACK), when a step lowers the cost by a relative
-    amount of at most ``ftol`` and predicted no more, or when a step is at most ``xtol``.
+    most ``gtol`` (the gradient test of MINPACK), when a step changes the cost by a relative
+    amount of at most ``ftol`` (or by no more than its rounding), up or down, and predicted no
+    more (:func:`_judge`), or when a step is at most ``xtol``.
 
     Each trial pose's residuals and Jacobian are computed together, so that a step taken needs no
     second evaluation.  Returns ``(b, R, iterations, status)``, status 0 for a fit that converged,
@@ -555,7 +559,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         Converged when a step changes the cost by at most this fraction of it, up or down, and the
         linear model predicted no more (MINPACK's test; a step that raised the cost is not taken).
         Below the cost's rounding level the fraction is that level instead: the rounding of each
-        residual, a few ``eps`` over ``sqrt(D_k)``, summed into the cost.  So a fit that has reached
+        residual, ``4 eps`` over ``sqrt(D_k)``, added into the cost as a root sum of squares.  So a fit that has reached
         the rounding floor, where no step can show a lower cost, ends as converged on every machine;
         ``tests/package/test_least_squares.py`` fits 1000 scenes with every BLAS/LAPACK result moved
         by 1-3 ulps and none raises.
@@ -1155,16 +1159,17 @@ def _reprojection(p_l, p_r, K_l, K_r, b, R, X, jacobian=True):
 
 
 def _positive_definite(V):
-    """Whether each symmetric 3x3 block of ``V`` (..., 3, 3) is positive definite beyond rounding: its
-    diagonal positive and the determinant of ``V`` scaled to a unit diagonal above 1e-14 (the scaled
-    determinant is at most the smallest scaled eigenvalue times 9/4).  Elementwise arithmetic only,
-    so that the answer does not depend on the machine's LAPACK."""
+    """Whether each symmetric 3x3 block of ``V`` (..., 3, 3) is positive definite beyond rounding, by
+    Sylvester's criterion on ``V`` scaled to a unit diagonal: its diagonal positive, its leading 2x2
+    minor ``1 - a^2`` positive and its determinant above 1e-14 (for a positive definite block the
+    scaled determinant is at most the smallest scaled eigenvalue times 9/4).  Elementwise
+    arithmetic only, so that the answer does not depend on the machine's LAPACK."""
     d = np.diagonal(V, 0, -2, -1)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = 1 / np.sqrt(d)
         a, b, c = V[..., 0, 1] * s[..., 0] * s[..., 1], V[..., 0, 2] * s[..., 0] * s[..., 2], V[..., 1, 2] * s[..., 1] * s[..., 2]
         det = 1 + 2 * a * b * c - a * a - b * b - c * c
-    return (d > 0).all(-1) & (det > 1e-14)
+    return (d > 0).all(-1) & (a * a < 1) & (det > 1e-14)
 
 
 def _normal_step(e, JX, Jp, lam):
@@ -1174,7 +1179,9 @@ def _normal_step(e, JX, Jp, lam):
     ``g_p = sum Jp^T e``, ``g_k = JX_k^T e_k``, each diagonal raised by the factor ``1 + lam``
     (Marquardt), the pose step solves ``(U - sum W_k V_k^-1 W_k^T) dp = -(g_p - sum W_k V_k^-1 g_k)``
     (the Schur complement of the 3x3 blocks ``V_k``), and then ``dX_k = -V_k^-1 (g_k + W_k^T dp)``.
-    Returns ``(dp, dX, g_p, g_X, dU, dV, singular)``, ``dU`` and ``dV`` the undamped diagonals."""
+    Returns ``(dp, dX, g_p, g_X, dU, dV, singular, broken)``, ``dU`` and ``dV`` the undamped diagonals,
+    ``singular`` where the damped system is not positive definite beyond rounding or not finite,
+    ``broken`` where it is not finite."""
     JXt, Jpt = np.swapaxes(JX, -1, -2), np.swapaxes(Jp, -1, -2)
     U = np.matmul(Jpt, Jp).sum(-3)
     W = np.matmul(Jpt, JX)
@@ -1185,8 +1192,9 @@ def _normal_step(e, JX, Jp, lam):
     Ud = U + lam[:, None, None] * (dU[..., :, None] * np.eye(5))
     Vd = V + lam[:, None, None, None] * (dV[..., :, None] * np.eye(3))
     finite = lambda x, axes: np.isfinite(x).all(axis=axes)
-    singular = ~(finite(Ud, (-2, -1)) & finite(Vd, (-3, -2, -1)) & finite(W, (-3, -2, -1))
-                 & finite(g_p, -1) & finite(g_X, (-2, -1)))
+    broken = ~(finite(Ud, (-2, -1)) & finite(Vd, (-3, -2, -1)) & finite(W, (-3, -2, -1))
+               & finite(g_p, -1) & finite(g_X, (-2, -1)))
+    singular = broken.copy()
     singular |= ~_positive_definite(np.where(singular[:, None, None, None], np.eye(3), Vd)).all(-1)
     Vd = np.where(singular[:, None, None, None], np.eye(3), Vd)
     Y = np.linalg.solve(Vd, np.concatenate([np.swapaxes(W, -1, -2), g_X[..., None]], -1))  # V^-1 [W^T, g]
@@ -1199,7 +1207,7 @@ def _normal_step(e, JX, Jp, lam):
     S = np.where(singular[:, None, None], np.eye(5), S)
     dp = -np.linalg.solve(S, rhs[..., None])[..., 0]
     dX = -Y[..., 5] - np.matmul(Y[..., :5], dp[:, None, :, None])[..., 0]
-    return dp, dX, g_p, g_X, dU, dV, singular
+    return dp, dX, g_p, g_X, dU, dV, singular, broken
 
 
 def _triangulate(l, r, b, R):
@@ -1236,19 +1244,19 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
     while active.any():
         a = np.flatnonzero(active)
         ea, cost = e[a], np.sum(e[a] ** 2, axis=(-2, -1))
-        dp, dX, g_p, g_X, dU, dV, singular = _normal_step(ea, JX[a], Jp[a], lam[a])
+        dp, dX, g_p, g_X, dU, dV, singular, broken = _normal_step(ea, JX[a], Jp[a], lam[a])
         # the gradient test: the cosine between the residuals and every column of J at most gtol
         cosine = np.maximum(np.abs(g_p / np.sqrt(np.where(dU > 0, dU, 1.0))).max(-1),
                             np.abs(g_X / np.sqrt(np.where(dV > 0, dV, 1.0))).max((-2, -1)))
         cosine = cosine / np.sqrt(np.where(cost > 0, cost, 1.0))
         done = ~singular & ((cost == 0) | (cosine <= gtol))
         # damped normal equations that rounding leaves not positive definite (a far point's block, whose
-        # smallest eigenvalue is near the damping): more damping, as for a refused step; singular only
-        # when the damping passes 1e16 and they still are
-        more = a[singular]
+        # smallest eigenvalue is near the damping): more damping, as for a refused step; singular when
+        # the damping passes 1e16 and they still are, or at once where they are not finite
+        more = a[singular & ~broken]
         lam[more] *= nu[more]
         nu[more] *= 2.0
-        hopeless = more[lam[more] > 1e16]
+        hopeless = np.concatenate([a[broken], more[lam[more] > 1e16]])
         status[hopeless], status[a[done]] = 2, 0
         active[hopeless] = active[a[done]] = False
         keep = ~(singular | done)
@@ -1308,8 +1316,8 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
     ftol, gtol, xtol : float
         The stopping tests of :func:`relative_orientation`; a point's step counts relative to the
         size of the point where that is above 1.  The rounding level that stands in for ``ftol``
-        where it is larger is that of pixels: a few ``eps`` of each pixel and principal point, over
-        every reprojection error.  Normal equations that rounding leaves not positive definite
+        where it is larger is that of pixels: ``4 eps`` of each pixel and principal point, for each
+        reprojection error, added as a root sum of squares.  Normal equations that rounding leaves not positive definite
         (the 3x3 block of a far point, whose smallest eigenvalue lies near the damping) get more
         damping, as a refused step does; they count as singular only once the damping passes 1e16.
 
@@ -1321,9 +1329,10 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
     Raises
     ------
     ValueError
-        For bad pixels or camera matrices, fewer than 5 pairs, a bad start, a ray pair parallel
-        under the start, a point that reaches the plane ``z = 0`` of a camera, normal equations
-        that are singular, or a member that does not converge; naming the member.
+        For bad pixels or camera matrices, fewer than 5 pairs (8 without a start, as
+        :func:`relative_orientation`), a bad start, a ray pair parallel under the start, a point
+        that reaches the plane ``z = 0`` of a camera, normal equations that are not finite or stay
+        not positive definite however damped, or a member that does not converge; naming the member.
 
     Examples
     --------

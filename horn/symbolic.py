@@ -150,7 +150,7 @@ def _in_ring(e, gens):
     """Numerator and denominator of a rational expression ``e`` as polynomials of sympy's sparse ring
     (``gens`` maps each symbol to its generator): sums and products multiplied out term by term, the
     denominators multiplied together (no gcd is taken, so nothing is cancelled)."""
-    one = next(iter(gens.values())).ring.one if gens else None
+    one = next(iter(gens.values())).ring.one
     if e.is_Symbol:
         return gens[e], one
     if e.is_Rational:
@@ -207,13 +207,9 @@ def is_zero(expr):
     entries = _entries(expr)
     for e in entries:
         _refuse(e)
-    symbols = sorted(set().union(*(e.free_symbols for e in entries)), key=str)
-    gens = dict(zip(symbols, sp.polys.rings.ring(symbols, sp.QQ)[1:])) if symbols else {}
+    symbols = sorted(set().union(*(e.free_symbols for e in entries)), key=str) or [sp.Dummy("none")]
+    gens = dict(zip(symbols, sp.polys.rings.ring(symbols, sp.QQ)[1:]))
     for e in entries:
-        if not symbols:                                   # a rational number
-            if e != 0:
-                return False
-            continue
         num, den = _in_ring(e, gens)
         if not den:
             raise ValueError(f"the common denominator of {e} is identically zero: 0/0 proves nothing")

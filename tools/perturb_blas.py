@@ -50,7 +50,7 @@ def _member_largest(a, lead):
     """The largest ``|a|`` of each member of a stack with ``lead`` leading axes, shaped to broadcast."""
     a = np.abs(np.asarray(a))
     axes = tuple(range(lead, a.ndim))
-    return np.max(a, axis=axes, keepdims=True) if axes else a
+    return np.max(a, axis=axes, keepdims=True, initial=0.0) if axes else a   # 0 for an empty member
 
 
 def _stacked(y, a):

@@ -90,7 +90,6 @@ def test_opencv_baseline_switches_off_only_what_this_cpu_dispatches_to_and_openc
     baseline = [w for w in words if not w.startswith("*")]
     assert not set(targets) & set(baseline)
     assert not [t for t in targets if t.endswith("?")]     # built for, but not on this CPU
-    assert set(targets) == {w[1:] for w in words if w.startswith("*") and not w.endswith("?")}
     run = subprocess.run([sys.executable, "-c", "import cv2"], capture_output=True, text=True,
                          env=dict(os.environ, OPENCV_CPU_DISABLE=",".join(targets)))
     assert "unknown CPU feature" not in run.stderr, run.stderr

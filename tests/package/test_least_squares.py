@@ -726,5 +726,5 @@ def test_bundle_adjust_meets_a_block_that_rounding_leaves_indefinite_with_more_d
 
 def test_positive_definite_blocks_are_told_from_singular_and_indefinite_ones():
     V = np.array([np.eye(3), np.diag([1.0, 1.0, 0.0]), np.diag([1.0, 1.0, -1.0]), [[1, 1, 0], [1, 1, 0], [0, 0, 1.0]],
-                  np.diag([1e6, 1e-6, 1.0])])
-    assert horn.least_squares._positive_definite(V).tolist() == [True, False, False, False, True]
+                  np.diag([1e6, 1e-6, 1.0]), [[1, 2, 2], [2, 1, 2], [2, 2, 1.0]]])   # the last: eigenvalues -1, -1, 5
+    assert horn.least_squares._positive_definite(V).tolist() == [True, False, False, False, True, False]

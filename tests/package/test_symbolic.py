@@ -73,7 +73,15 @@ def test_is_zero_agrees_with_together_and_expand_on_rational_expressions():
     check()
 
 
-def test_is_zero_refuses_a_zero_denominator_hidden_in_a_product():
+def test_is_zero_refuses_a_zero_denominator_hidden_in_a_product_or_a_sum_of_fractions():
     zero = (_x + _y) ** 2 - _x**2 - 2 * _x * _y - _y**2
     with pytest.raises(ValueError, match="identically zero"):
         hs.is_zero(sp.Matrix([_x / (zero * _y)]))
+    # a denominator whose own fractions sum to zero: only the common denominator shows it
+    with pytest.raises(ValueError, match="common denominator .* is identically zero"):
+        hs.is_zero(1 / (1 / (_x + 1) + 1 / (_x - 1) - 2 * _x / (_x**2 - 1)))
+
+
+def test_is_zero_decides_numbers_written_unevaluated():
+    assert hs.is_zero(sp.Matrix([sp.Add(1, -1, evaluate=False), sp.Rational(0)]))
+    assert not hs.is_zero(sp.Add(1, 1, evaluate=False))
