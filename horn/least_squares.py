@@ -561,8 +561,8 @@ def relative_orientation(l, r, b0=None, R0=None, weights="horn", max_iter=200, f
         Below the cost's rounding level the fraction is that level instead: the rounding of each
         residual, ``4 eps`` over ``sqrt(D_k)``, added into the cost as a root sum of squares.  So a fit that has reached
         the rounding floor, where no step can show a lower cost, ends as converged on every machine;
-        ``tests/package/test_least_squares.py`` fits 1000 scenes with every BLAS/LAPACK result moved
-        by 1-3 ulps and none raises.
+        a test of the package fits 1000 scenes with every BLAS/LAPACK result moved by 1-3 ulps,
+        and none raises.
     gtol : float
         Converged when the cosine of the angle between the residual vector and every column of
         the Jacobian is at most this: the cost is stationary to that precision.
