@@ -321,6 +321,12 @@ _FAILURES = {
 }
 
 
+def _more_damping(members, lam, nu):
+    """Nielsen's growth of the damping after a refusal, in place: ``lam`` by ``nu``, which doubles."""
+    lam[members] *= nu[members]
+    nu[members] *= 2.0
+
+
 def _judge(a, actual, predicted, cost, floor, size, lam, nu, status, active, ftol, xtol):
     """The Levenberg-Marquardt rule of :func:`_fit` and :func:`_adjust` for the trial steps of members ``a``:
     which to take (the mask returned), the damping's change (``lam`` and ``nu``, in place) and which members
@@ -345,8 +351,7 @@ def _judge(a, actual, predicted, cost, floor, size, lam, nu, status, active, fto
     t = a[take]
     lam[t] *= np.maximum(1 / 3, 1 - (2 * np.minimum(q[take], 1.0) - 1) ** 3)
     nu[t] = 2.0
-    lam[a[~take]] *= nu[a[~take]]
-    nu[a[~take]] *= 2.0
+    _more_damping(a[~take], lam, nu)
     status[a[settled]] = 0
     active[a[settled]] = False
     stuck = ~take & ~settled & (lam[a] > 1e16)
@@ -1254,8 +1259,7 @@ def _adjust(p_l, p_r, K_l, K_r, b, R, X, max_iter, ftol, gtol, xtol):
         # smallest eigenvalue is near the damping): more damping, as for a refused step; singular when
         # the damping passes 1e16 and they still are, or at once where they are not finite
         more = a[singular & ~broken]
-        lam[more] *= nu[more]
-        nu[more] *= 2.0
+        _more_damping(more, lam, nu)
         hopeless = np.concatenate([a[broken], more[lam[more] > 1e16]])
         status[hopeless], status[a[done]] = 2, 0
         active[hopeless] = active[a[done]] = False
