@@ -14,7 +14,7 @@ Each exercise of a chapter is followed by a gated solution::
     ```{solution-end}
 
 Each assignment is an nbgrader source notebook.  Its first code cell installs horn from the wheel
-beside it where horn is missing.  Each exercise starts afresh (a locked cell forgets the earlier
+beside it where horn is missing or another version.  Each exercise starts afresh (a locked cell forgets the earlier
 exercises' names and runs the chapter's set-up again); its answer cell is an nbgrader solution cell;
 its check is an autograded test cell worth a point.  The book's check cell has two parts, each
 opened by a comment line:
@@ -23,18 +23,22 @@ opened by a comment line:
                         condition it must satisfy): the assignment's visible tests
     # Values ...        asserts that only the right answer passes: graded, never released
 
-Every assert carries a message that says what is wrong without giving the answer away.  The values
-go to ``grading/checks.py`` in the course directory, and the hidden test asks ``grading.failure``
-(``tools/grading.py``), which gives only the failed assert's message.  An exercise that asks for an
+Every assert carries a message that says what is wrong without giving the answer away.  The whole
+check goes to ``grading/checks/<chapter>.json`` in the course directory; nbgrader's autograde runs it
+outside the student's kernel, on the answers read from it as data (``tools/grading.py``), and the
+feedback gives each failed assert's message.  A line ``# Graded without: horn.f`` in a check's values
+names a library function that a function answer must not call.  An exercise that asks for an
 explanation or a derivation gets a manually graded answer cell too.
 
-``make assignments`` may run again in the middle of a term: it rewrites ``source/``, ``grading/`` and
-``release/``, and leaves ``submitted/``, ``autograded/``, ``feedback/``, the gradebook and the
+``make assignments`` may run again in the middle of a term: it rewrites ``source/``, the grader and
+checks in ``grading/``, and ``release/``, and leaves ``submitted/``, ``autograded/``, ``feedback/``, the gradebook and the
 instructor's ``nbgrader_config.py`` as they are.  ``tests/book/test_assignments.py`` runs a whole
 term on nbgrader itself.
 """
 import ast
 import builtins
+import importlib.util
+import json
 import os
 import re
 import shutil
@@ -213,14 +217,11 @@ def split_check(check):
     return "\n".join(lines[1:starts[0]]).strip(), "\n".join(lines[starts[0] + 1:]).strip()
 
 
-#: The hidden test of every exercise: the course's graded values, found in the course directory.
-GRADED = """### BEGIN HIDDEN TESTS
-import pathlib, sys                   # the course directory holds grading/, which is never released
-sys.path[:0] = [str(p) for p in pathlib.Path.cwd().parents if (p / "grading" / "checks.py").is_file()][:1]
-import grading
-failure = grading.failure({label!r}, globals())
-assert failure is None, failure
-### END HIDDEN TESTS"""
+#: The end of every test cell: what happens when the assignment is graded.
+GRADED = ("# When the assignment is graded, these checks and the exercise's graded values run outside this\n"
+          "# notebook, on what your answer cell defines (functions on inputs drawn then).")
+#: A line of a check's values that names library functions a function answer must do without.
+WITHOUT = "# Graded without:"
 
 #: The locked cell before each answer: the exercise starts from the chapter's set-up alone.
 FRESH = ("%reset -f\n# A fresh start: the names of earlier exercises are forgotten, and the chapter's set-up "
@@ -233,6 +234,48 @@ def chapter_setup(nb):
                     and "install" not in c.metadata.get("tags", [])), "")
     context = "\n".join(line for line in context.splitlines() if not line.lstrip().startswith("%"))
     return context if "import horn" in context else f"{SETUP}\n{context}".rstrip()
+
+
+def functions(solution):
+    """``{name: signature}`` of the functions a solution defines at its top level (``def`` or a
+    lambda assigned to a name): ``{"swapped": "swapped(b, R)"}``."""
+    found = {}
+    for node in ast.parse(solution).body:
+        if isinstance(node, ast.FunctionDef):
+            found[node.name] = f"{node.name}({', '.join(a.arg for a in node.args.args)})"
+        elif isinstance(node, ast.Assign) and isinstance(node.value, ast.Lambda):
+            for target in node.targets:
+                if isinstance(target, ast.Name):
+                    found[target.id] = f"{target.id}({', '.join(a.arg for a in node.value.args.args)})"
+    return found
+
+
+def graded_names(check, solution, provided):
+    """The names the exercise grades, in the order the check reads them, each as the answer cell's first
+    line lists it: a function by its signature (``swapped(b, R)``)."""
+    signatures = functions(solution)
+    return [signatures.get(name, name) for name in names_read(check, provided - _defined(solution))]
+
+
+def without(check):
+    """The library functions that a check's ``# Graded without:`` line names."""
+    return [name.strip() for line in split_check(check)[1].splitlines() if line.startswith(WITHOUT)
+            for name in line[len(WITHOUT):].split(",") if name.strip()]
+
+
+def checks(nb):
+    """What the grader needs of a chapter (``grading/checks/<chapter>.json``): the chapter's set-up, and
+    for each exercise its whole check cell, the names it reads from the answer, the functions among
+    them, and the library functions those must do without."""
+    setup = chapter_setup(nb)
+    provided = _defined(setup)
+    exercises_ = {}
+    for label, _, solution, check in exercises(nb):
+        answers = names_read(check, provided - _defined(solution))
+        exercises_[label] = {"check": check, "answers": answers,
+                             "functions": {n: s for n, s in functions(solution).items() if n in answers},
+                             "without": without(check)}
+    return {"setup": setup, "exercises": exercises_}
 
 
 def assignment(nb, stem, title, numbers=None, wheel=None):
@@ -264,9 +307,10 @@ def assignment(nb, stem, title, numbers=None, wheel=None):
     for label, statement, solution, check, prose in exercises(nb, with_prose=True):
         properties, _ = split_check(check)
         needed = names_read(check, provided)                              # no set-up defines them
-        listed = names_read(check, provided - _defined(solution))        # the set-up's too, if redefined
+        listed = graded_names(check, solution, provided)                 # the set-up's too, if redefined
         number = f" {numbers[label]}" if numbers else ""
-        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise{number} (`{label}`)\n\n{_plain(statement)}",
+        graded = f"\n\nGraded: {', '.join(f'`{n}`' for n in listed)}." if listed else ""
+        cells.append(nbformat.v4.new_markdown_cell(f"## Exercise{number} (`{label}`)\n\n{_plain(statement)}{graded}",
                                                    metadata=_nbgrader(f"{label}-statement")))
         cells.append(nbformat.v4.new_code_cell(FRESH + setup, metadata=_nbgrader(f"{label}-setup")))
         header = f"# Your answer defines: {', '.join(listed)}\n" if listed else ""
@@ -278,26 +322,38 @@ def assignment(nb, stem, title, numbers=None, wheel=None):
                 metadata=_nbgrader(f"{label}-written", grade=True, solution=True, locked=False, points=1)))
         visible = "".join(f"assert {name!r} in globals(), \"define {name} in the answer cell above\"\n"
                           for name in needed)
-        cells.append(nbformat.v4.new_code_cell(f"{visible}{properties}\n{GRADED.format(label=label)}",
+        cells.append(nbformat.v4.new_code_cell(f"{visible}{properties}\n{GRADED}",
                                                metadata=_nbgrader(f"{label}-check", grade=True, points=1)))
     out = nbformat.v4.new_notebook(cells=cells)
     out.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     return out
 
 
+#: The course's grading, from ``tools/``: each file's name in ``grading/``.
+GRADING = {"grading.py": "__init__.py", "grading_wire.py": "wire.py", "grading_kernel.py": "kernel.py",
+           "grading_cells.py": "cells.py"}
+
+
 def assignments(out):
     """An nbgrader course directory, made or brought up to date: ``nbgrader_config.py`` (only if
-    missing), ``grading/`` and ``source/<chapter>/`` with the notebook and horn's wheel.  Nothing
-    that students or graders made (``submitted/``, ``autograded/``, ``feedback/``, the gradebook)
-    is touched."""
+    missing), ``grading/`` (the grader, and ``checks/<chapter>.json`` for each assignment) and
+    ``source/<chapter>/`` with the notebook and horn's wheel.  Nothing that students or graders made
+    (``submitted/``, ``autograded/``, ``feedback/``, the gradebook, ``grading/*.json``) is touched.
+    The course directory, ``grading/`` and the checks are made readable by their owner alone."""
     out = Path(out).resolve()
     (out / "source").mkdir(parents=True, exist_ok=True)
+    os.chmod(out, 0o700)
     if not (out / "nbgrader_config.py").exists():
         shutil.copy(ROOT / "tools" / "nbgrader_config.py", out / "nbgrader_config.py")
-    (out / "grading").mkdir(exist_ok=True)
-    shutil.copy(ROOT / "tools" / "grading.py", out / "grading" / "__init__.py")
-    shutil.copy(ROOT / "tools" / "grading_cells.py", out / "grading" / "cells.py")
-    written, numbers, checks = [], exercise_numbers(), {}
+    (out / "exchange").mkdir(exist_ok=True)                   # nbgrader's exchange (nbgrader_config.py)
+    grading = out / "grading"
+    (grading / "checks").mkdir(parents=True, exist_ok=True)
+    os.chmod(grading, 0o700)
+    os.chmod(grading / "checks", 0o700)
+    for tool, name in GRADING.items():
+        shutil.copy(ROOT / "tools" / tool, grading / name)
+    (grading / "checks.py").unlink(missing_ok=True)          # an earlier layout: every assignment's values in one file
+    written, numbers = [], exercise_numbers()
     with tempfile.TemporaryDirectory() as tmp:
         wheel = distribution.build_wheel(tmp)
         for path in sorted(BOOK.glob("*.ipynb")):
@@ -310,11 +366,10 @@ def assignments(out):
             folder.mkdir()
             nbformat.write(assignment(nb, path.stem, title, numbers, wheel.name), folder / path.name)
             shutil.copy(wheel, folder / wheel.name)
-            checks.update((label, split_check(check)[1]) for label, _, _, check in exercises(nb))
+            target = grading / "checks" / f"{path.stem}.json"
+            target.write_text(json.dumps(checks(nb), indent=1), encoding="utf-8")
+            os.chmod(target, 0o600)
             written.append(path.stem)
-    (out / "grading" / "checks.py").write_text(
-        '"""The graded values of every exercise, made by tools/course.py from the book\'s check cells."""\n'
-        f"CHECKS = {checks!r}\n", encoding="utf-8")
     return written
 
 
@@ -332,14 +387,8 @@ def api(course):
 
 
 def _done(call, what):
-    """Run an nbgrader API call; raise with its log if it failed.  nbgrader 0.9 makes SQLAlchemy
-    warn (``SAWarning``, "not in session") when it records a new submission, on every first
-    autograde: that warning, nbgrader's own, is not turned into an error here."""
-    import warnings
-    from sqlalchemy.exc import SAWarning
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SAWarning)
-        result = call()
+    """Run an nbgrader API call; raise with its log if it failed."""
+    result = call()
     if not result.get("success"):
         raise RuntimeError(f"nbgrader {what} failed:\n{result.get('error', '')}\n{result.get('log', '')[-3000:]}")
     return result
@@ -348,8 +397,13 @@ def _done(call, what):
 def release(course, names=None):
     """``nbgrader generate_assignment`` for every assignment (or those named): the student versions in ``release/``."""
     grader = api(course)
+    cells = importlib.util.spec_from_file_location("course_grading_cells", ROOT / "tools" / "grading_cells.py")
+    record_release = importlib.util.module_from_spec(cells)
+    cells.loader.exec_module(record_release)
     for name in names or sorted(p.name for p in (Path(course) / "source").iterdir()):
         _done(lambda: grader.generate_assignment(name, force=True, create=True), f"generate_assignment {name}")
+        for notebook in sorted((Path(course) / "release" / name).glob("*.ipynb")):
+            record_release.record_release(nbformat.read(notebook, as_version=4), Path(course) / "grading")
 
 
 def autograde(course, name, student="*"):

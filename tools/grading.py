@@ -1,34 +1,232 @@
-"""The course's graded checks, as an instructor's course directory holds them (``grading/``).
+"""The course's grader, which runs in nbgrader's own process: copied into the course directory as
+``grading/__init__.py``, beside ``wire.py`` (``tools/grading_wire.py``), ``kernel.py``
+(``tools/grading_kernel.py``), ``cells.py`` (``tools/grading_cells.py``) and ``checks/``, one file
+for each assignment.
 
-``tools/course.py`` copies this file into the course directory as ``grading/__init__.py`` and writes
-beside it ``grading/checks.py``: for each exercise, the part of the book's check cell that only a right
-answer passes (the *values*).  Neither is ever released: a student's notebook has only the visible
-tests (the *properties* any right answer has), and its hidden test cell calls :func:`failure`::
+A student's code runs in the kernel that executes the submission; the checks never do.
 
-    import grading
-    failure = grading.failure("ex-base-rect", globals())
-    assert failure is None, failure
-
-:func:`failure` runs the exercise's values on a copy of the student's names and returns the failed
-assert's message, and nothing else: no expected value, no line of the check, no traceback into it.
-The feedback then shows that message under the cell, and teaches without giving the answer away.
+- **Where the checks are.**  ``checks/<assignment>.json`` holds, for each exercise, the whole of the
+  book's check cell (the properties the released test cell shows, and the values it does not), the
+  names the answer must define and the chapter's set-up.  The course directory, ``grading/`` and
+  the check files are readable by the instructor's account alone.
+- **Where the submission runs.**  :class:`GradedExecute`, nbgrader's ``Execute`` with one change,
+  starts the kernel through ``grading/kernel.py``: in a fresh directory that holds only the
+  submission's own files, and, when nbgrader runs as root, as the unprivileged user ``nobody``,
+  who cannot read the course directory at all.
+- **What crosses.**  At each test cell the grader does not run the cell in the kernel.  It asks the
+  kernel for the names the exercise grades, which come back as data (``wire.py``): numbers, arrays,
+  sympy's ``srepr`` text, read by :func:`sympy_from_text`, which builds only sympy's own classes.
+  An answer that is a function comes back as its name; the grader calls it through the kernel on
+  inputs it draws itself, and reads its result as data again.  No object of the student's ever
+  reaches this process, so nothing the student wrote runs here.
+- **The verdict.**  The check runs here, statement by statement, on the grader's own run of the
+  chapter's set-up and the student's answers.  Every failing assert is reported, with its message
+  and nothing else; the test cell's outputs are replaced by the grader's verdict, from which
+  nbgrader takes the grade (an error output: no point).
+- **Drawn inputs.**  In a check, ``np.random.default_rng(seed)`` gives a generator seeded with the
+  seed *and* with this grading run's own entropy (:attr:`GradedExecute.salt`): a function answer
+  is called on inputs that nobody saw before grading, so a typed-in table of values cannot pass.
 
 Symbolic answers are accepted in any exact form.  ``hs.is_zero`` decides rational functions only; an
 answer that writes a rotation with ``sp.cos`` and ``sp.sin`` is first made rational by the half-angle
 substitution cos a = (1 - t^2)/(1 + t^2), sin a = 2t/(1 + t^2), t = tan(a/2), after ``expand_trig``.
 That is exact: an expression that vanishes for every real t vanishes for every angle (the one angle
 t misses, a = pi, follows by continuity), so no wrong answer can pass by it.
-
-The hidden test imports this module in the kernel that grades, so it imports nothing heavy; nbgrader's
-side of the course is ``grading/cells.py`` (``tools/grading_cells.py``).
 """
+import ast
+import contextlib
+import io
+import json
+import os
+import secrets
+import shutil
+import stat
+import sys
+import tempfile
+import types
+from pathlib import Path
+
+from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
+from jupyter_core.utils import run_sync
+from nbgrader.preprocessors import Execute
+from traitlets import Integer
 
 
-def _checks():
-    from .checks import CHECKS
-    return CHECKS
+
+def _beside(name, *files):
+    """The module in the first of ``files`` beside this file (in the course: ``grading/wire.py``; in
+    the repository: ``tools/grading_wire.py``)."""
+    import importlib.util
+    here = Path(__file__).resolve().parent
+    path = next(here / f for f in files if (here / f).exists())
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
+wire = _beside("grading_wire", "wire.py", "grading_wire.py")
+
+#: The most characters one reply from the kernel may have.
+LARGEST_REPLY = 50_000_000
+#: The most nodes an expression may have, and the largest integer it may write.
+LARGEST_EXPRESSION, LARGEST_INTEGER = 200_000, 10**300
+
+
+# ----------------------------------------------------------------------------- reading answers
+#: sympy's classes and constants that an answer's ``srepr`` text may name, and those that may take text.
+SYMPY_CLASSES = {
+    "Symbol", "Dummy", "Integer", "Rational", "Float", "Add", "Mul", "Pow", "Function", "Tuple",
+    "sin", "cos", "tan", "cot", "sec", "csc", "asin", "acos", "atan", "atan2", "exp", "log", "Abs", "sign",
+    "re", "im", "conjugate", "Max", "Min", "floor", "ceiling", "Piecewise", "ExprCondPair",
+    "Equality", "Unequality", "StrictLessThan", "LessThan", "StrictGreaterThan", "GreaterThan", "And", "Or", "Not",
+    "ImmutableDenseMatrix", "MutableDenseMatrix", "ImmutableSparseMatrix", "MutableSparseMatrix"}
+SYMPY_CONSTANTS = {"pi", "E", "I", "oo", "zoo", "nan", "true", "false", "EulerGamma"}
+SYMPY_TEXT = {"Symbol", "Dummy", "Float", "Function"}
+
+
+def sympy_from_text(text):
+    """The sympy object that sympy's ``srepr`` text ``text`` writes, built without ``eval``: only the
+    classes of :data:`SYMPY_CLASSES` are called, with numbers, booleans, lists and (for a symbol's or
+    a float's name) text; anything else raises ``ValueError``."""
+    import sympy as sp
+    tree = ast.parse(text, mode="eval").body
+    count = 0
+
+    def build(node, text_ok=False):
+        nonlocal count
+        count += 1
+        if count > LARGEST_EXPRESSION:
+            raise ValueError(f"an expression of more than {LARGEST_EXPRESSION} parts")
+        if isinstance(node, ast.Constant) and type(node.value) in (bool, int, float):
+            if type(node.value) is int and abs(node.value) > LARGEST_INTEGER:
+                raise ValueError("an integer larger than the grader reads")
+            return node.value
+        if isinstance(node, ast.Constant) and type(node.value) is str and text_ok:
+            return node.value
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) \
+                and isinstance(node.operand, ast.Constant) and type(node.operand.value) in (int, float):
+            return -build(node.operand)
+        if isinstance(node, (ast.List, ast.Tuple)):
+            items = [build(e) for e in node.elts]
+            return items if isinstance(node, ast.List) else tuple(items)
+        if isinstance(node, ast.Name) and node.id in SYMPY_CONSTANTS:
+            return getattr(sp, node.id)
+        if isinstance(node, ast.Call):
+            if isinstance(node.func, ast.Name) and node.func.id in SYMPY_CLASSES:
+                head, named = getattr(sp, node.func.id), node.func.id
+            elif isinstance(node.func, ast.Call):                # Function('f')(x): an undefined function
+                head, named = build(node.func), None
+                if not isinstance(head, sp.core.function.UndefinedFunction):
+                    raise ValueError("a call of something other than a function symbol")
+            else:
+                raise ValueError(f"a call sympy's srepr does not write: {ast.unparse(node.func)[:60]}")
+            args = [build(a, text_ok=named in SYMPY_TEXT and k == 0) for k, a in enumerate(node.args)]
+            kwargs = {}
+            for keyword in node.keywords:
+                if keyword.arg is None or not isinstance(keyword.value, ast.Constant) \
+                        or type(keyword.value.value) not in (bool, int):
+                    raise ValueError("a keyword argument other than a flag or a number")
+                kwargs[keyword.arg] = keyword.value.value
+            if named == "Pow" and all(isinstance(a, (int, sp.Integer)) for a in args) and abs(int(args[1])) > 10_000:
+                raise ValueError("a power of an integer too large to evaluate")
+            return head(*args, **kwargs)
+        raise ValueError(f"text sympy's srepr does not write: {ast.unparse(node)[:60]}")
+
+    return build(tree)
+
+
+class Unreadable(Exception):
+    """An answer that is not data the grader reads (an object of the student's own type)."""
+
+
+#: Array types an answer may have: booleans, integers and floats of at most 8 bytes.
+def _dtype(text):
+    import numpy as np
+    dtype = np.dtype(text)
+    if dtype.kind not in "biuf" or dtype.itemsize > 8:
+        raise Unreadable(f"an array of {dtype}")
+    return dtype
+
+
+def decode(data, call=None):
+    """The value that the kernel's reply ``data`` describes (``wire.encode``), built here from data
+    alone.  ``call(name, args)`` calls a function answer through the kernel (:class:`Answer`)."""
+    import collections
+
+    import numpy as np
+    if data is None:
+        return None
+    if not isinstance(data, dict) or not data:
+        raise Unreadable("a reply the grader does not read")
+    kind = next(iter(data))
+    value = data[kind]
+    if kind == "bool":
+        return bool(value)
+    if kind == "int":
+        if len(str(value)) > 300:
+            raise Unreadable("an integer larger than the grader reads")
+        return int(str(value))
+    if kind == "float":
+        return float(value)
+    if kind == "complex":
+        return complex(float(value[0]), float(value[1]))
+    if kind == "str":
+        return str(value)
+    if kind == "scalar":
+        return _dtype(value).type(data["value"])
+    if kind == "array":
+        dtype, shape = _dtype(value), [int(n) for n in data["shape"]]
+        array = np.array(data["data"], dtype=dtype)
+        if array.ndim != 1 or array.size != int(np.prod(shape, dtype=np.int64)):
+            raise Unreadable("an array whose numbers do not fill its shape")
+        return array.reshape(shape)
+    if kind == "objects":
+        items = [decode(e, call) for e in data["items"]]
+        array = np.empty(len(items), dtype=object)
+        array[:] = items
+        return array.reshape([int(n) for n in value])
+    if kind == "sympy":
+        try:
+            return sympy_from_text(str(value))
+        except (ValueError, SyntaxError, TypeError, RecursionError) as error:
+            raise Unreadable(f"a sympy object the grader does not read ({str(error)[:80]})") from None
+    if kind == "record":
+        fields = [str(f) for f in data["fields"]]
+        if not str(value).isidentifier() or not all(f.isidentifier() and not f.startswith("_") for f in fields):
+            raise Unreadable("a named tuple with names the grader does not read")
+        return collections.namedtuple(str(value), fields)(*(decode(e, call) for e in data["values"]))
+    if kind in ("list", "tuple", "set"):
+        items = [decode(e, call) for e in value]
+        return items if kind == "list" else tuple(items) if kind == "tuple" else set(items)
+    if kind == "dict":
+        return {decode(k, call): decode(v, call) for k, v in value}
+    if kind == "function" and call is not None:
+        return Answer(str(value), call)
+    if kind == "unsupported":
+        raise Unreadable(f"an object of type {str(value)[:60]}")
+    raise Unreadable("a reply the grader does not read")
+
+
+class Answer:
+    """A function answer, called through the kernel that runs the submission: the arguments go in as
+    data, and what it returns comes back as data (:func:`decode`)."""
+
+    def __init__(self, name, call):
+        self.name, self._call = name, call
+
+    def __call__(self, *args):
+        return self._call(self.name, args)
+
+    def __repr__(self):
+        return f"<your function {self.name}>"
+
+
+class AnswerFailed(Exception):
+    """A function answer raised, timed out, or returned what the grader cannot read."""
+
+
+# ----------------------------------------------------------------------------- running a check
 def _half_angle(value, symbols):
     """``value`` with every sine and cosine replaced by its rational half-angle form (exact)."""
     import sympy as sp
@@ -42,17 +240,262 @@ def _half_angle(value, symbols):
     return value.subs(subs)
 
 
-def failure(label, namespace):
-    """What is wrong with the answer to exercise ``label``, or ``None``: its graded values run on a
-    copy of ``namespace`` (the student's ``globals()``), and a failed assert gives its message only."""
+def drawing_numpy(salt):
+    """numpy, but ``numpy.random.default_rng(seed)`` seeded with the seed and ``salt`` together: what a
+    check sees as ``np`` when it grades, so that the inputs it draws are new to every grading run."""
+    import numpy as np
+
+    def default_rng(seed=None):
+        if seed is None or salt is None:
+            return np.random.default_rng(seed)
+        return np.random.default_rng(np.random.SeedSequence([*np.atleast_1d(seed).astype(np.int64).tolist(), salt]))
+
+    module = types.ModuleType("numpy")
+    module.__dict__.update(vars(np))
+    module.random = types.ModuleType("numpy.random")
+    module.random.__dict__.update(vars(np.random))
+    module.random.default_rng = default_rng
+    return module
+
+
+def _assigned(node):
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)} | \
+           {n.name for n in ast.walk(node) if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+
+
+def _read(node):
+    return {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+
+
+def run_check(label, check, scope):
+    """Every message of ``check`` (a book check cell's source) that fails on ``scope``, in order.
+
+    Each top-level statement runs on its own.  A failed assert gives its message and the check goes on;
+    a statement that raises anything else gives a message that says so, and the statements that read
+    what it would have defined are skipped (they cannot be checked)."""
     symbols = {}
-    scope = {name: _half_angle(value, symbols) for name, value in namespace.items()}
+    for name, value in list(scope.items()):
+        scope[name] = _half_angle(value, symbols)
+    failures, broken = [], set()
+    for node in ast.parse(check).body:
+        if _read(node) & broken:
+            broken |= _assigned(node)
+            continue
+        try:
+            exec(compile(ast.Module([node], []), f"<check of {label}>", "exec"), scope)
+        except AssertionError as error:
+            message = str(error) or f"{label}: a graded check fails"
+        except (Unreadable, AnswerFailed) as error:
+            message = str(error)
+            broken |= _assigned(node)
+        except Exception as error:       # the answer broke the check: say how, not where
+            said = str(error).splitlines()[0][:200] if str(error) else ""
+            message = (f"your answer could not be checked ({type(error).__name__}: {said}); define each name "
+                       "listed at the top of the answer cell, in the form the exercise asks for")
+            broken |= _assigned(node)
+        else:
+            continue
+        if message not in failures:
+            failures.append(message)
+    return failures
+
+
+def _run_setup(source):
+    """The chapter's set-up run here, in the grader's own namespace (its prints go nowhere)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    namespace = {"__name__": "__grading_setup__"}
+    with contextlib.redirect_stdout(io.StringIO()):
+        exec(compile(source, "<the chapter's set-up>", "exec"), namespace)
+    return namespace
+
+
+# ----------------------------------------------------------------------------- the kernel
+def _searchable(folder):
+    return bool(Path(folder).stat().st_mode & stat.S_IXOTH)
+
+
+def _needed():
+    """What the kernel's Python reads: the interpreter, its standard library, the environment's
+    packages, and the folders its ``.pth`` files add (an editable install's)."""
+    import site
+    import sysconfig
+    paths = {os.path.realpath(sys.executable)}
+    paths |= {os.path.realpath(p) for k, p in sysconfig.get_paths().items() if k in ("stdlib", "platstdlib", "purelib", "platlib")}
+    for packages in site.getsitepackages():
+        for pth in Path(packages).glob("*.pth"):
+            for line in pth.read_text(encoding="utf-8", errors="replace").splitlines():
+                if line.strip() and not line.startswith(("#", "import")) and os.path.isdir(line.strip()):
+                    paths.add(os.path.realpath(line.strip()))
+    return sorted(p for p in paths if os.path.exists(p))
+
+
+def unprivileged_user():
+    """``(user, expose, reason)``: the user the submission's kernel runs as (``None``: this process's
+    own), the folders it must be let through, and why.
+
+    A kernel runs as ``nobody`` when this process is root.  Where a folder above Python or its packages
+    is closed to other users (Python installed in root's home, say), the kernel starts in a mount
+    namespace of its own (``unshare``) in which that folder is an empty one open to all, holding only
+    the way to Python: ``expose`` lists each such folder with the names to carry through it."""
+    import pwd
+    import subprocess
+    if not hasattr(os, "geteuid") or os.geteuid() != 0:
+        return None, [], "nbgrader does not run as root, so the kernel runs as the same user"
     try:
-        exec(compile(_checks()[label], f"<graded values of {label}>", "exec"), scope)
-    except AssertionError as error:
-        return str(error) or f"{label}: a graded check fails"
-    except Exception as error:          # the student's code failed inside the check: say how, not where
-        said = str(error).splitlines()[0][:200] if str(error) else ""
-        return (f"{label}: your answer could not be checked ({type(error).__name__}: {said}); define each "
-                "name listed at the top of the answer cell, in the form the exercise asks for")
-    return None
+        pwd.getpwnam("nobody")
+    except KeyError:
+        return None, [], "this machine has no user nobody"
+    expose = {}
+    for path in _needed():
+        closed = [p for p in reversed(Path(path).parents) if not _searchable(p)]
+        if not closed:
+            continue
+        top = closed[0]
+        child = Path(path).relative_to(top).parts[0]
+        below = [p for p in Path(path).parents if top / child in (p, *p.parents) and p != top]
+        if any(not _searchable(p) for p in below):
+            return None, [], f"the user nobody cannot reach {path}"
+        expose.setdefault(str(top), set()).add(child)
+    if expose and (not shutil.which("unshare") or subprocess.run(
+            ["unshare", "--mount", "--propagation", "private", "true"], capture_output=True).returncode):
+        return None, [], f"the user nobody cannot reach {sorted(expose)[0]}, and no mount namespace can be made"
+    return "nobody", sorted((top, sorted(children)) for top, children in expose.items()), "nbgrader runs as root"
+
+
+class _GradingKernels(KernelSpecManager):
+    """Every kernel name gives the grading kernel: ipykernel started by the course's ``grading/kernel.py``."""
+
+    def __init__(self, grading, namespace, **kwargs):
+        super().__init__(**kwargs)
+        self.grading, self.namespace = grading, namespace
+
+    def get_kernel_spec(self, kernel_name):
+        start = ["unshare", "--mount", "--propagation", "private"] if self.namespace else []
+        return KernelSpec(argv=[*start, sys.executable, str(self.grading / "kernel.py"), "{connection_file}"],
+                          display_name="Python 3 (grading)", language="python", resource_dir=str(self.grading))
+
+
+def grading_folder(config):
+    """The course's ``grading/`` folder, from nbgrader's configuration (``CourseDirectory.root``)."""
+    return Path(config.CourseDirectory.root).resolve() / "grading"
+
+
+class GradedExecute(Execute):
+    """nbgrader's ``Execute``, with the course's grading: the kernel starts in a directory of its own
+    (as ``nobody`` where this process is root), and each autograded test cell's outputs are the
+    grader's verdict on the answers, checked in this process (see the module's docstring)."""
+
+    salt = Integer(None, allow_none=True, help=(
+        "Entropy mixed into every seed a check draws inputs with; None draws new entropy for every "
+        "notebook graded.")).tag(config=True)
+
+    def preprocess(self, nb, resources=None, km=None):
+        self._grading = grading_folder(self.config)
+        path = self._grading / "checks" / f"{resources['nbgrader']['assignment']}.json"
+        self._checks = json.loads(path.read_text(encoding="utf-8"))
+        self._setup = _run_setup(self._checks["setup"])
+        self._draw = self.salt if self.salt is not None else secrets.randbits(63)
+        self._user, self._expose, reason = unprivileged_user()
+        if self._user is None and hasattr(os, "geteuid") and os.geteuid() == 0:
+            self.log.warning("The submissions' kernels run as root: %s", reason)
+        self._work = Path(tempfile.mkdtemp(prefix="horn-grading-"))
+        os.chmod(self._work, 0o711)          # nobody may enter its own folder inside, and list nothing
+        try:
+            return super().preprocess(nb, resources, km)
+        finally:
+            shutil.rmtree(self._work, ignore_errors=True)
+
+    def create_kernel_manager(self):
+        km = super().create_kernel_manager()
+        km.kernel_spec_manager = _GradingKernels(self._grading, bool(self._expose))
+        sockets = Path(tempfile.mkdtemp(prefix="sockets-", dir=self._work))
+        if self._user:
+            import pwd
+            os.chown(sockets, pwd.getpwnam(self._user).pw_uid, -1)
+        km.transport, km.ip = "ipc", str(sockets / "kernel")   # sockets in a folder of the kernel's, no TCP port
+        return km
+
+    async def async_start_new_kernel(self, **kwargs):
+        env = dict(kwargs.pop("env", None) or os.environ)
+        env.update(HORN_GRADING_WORK=str(self._work), HORN_GRADING_USER=self._user or "",
+                   HORN_GRADING_EXPOSE=json.dumps(self._expose))
+        return await super().async_start_new_kernel(env=env, **kwargs)
+
+    start_new_kernel = run_sync(async_start_new_kernel)     # nbclient binds the synchronous one to its own
+
+    def preprocess_cell(self, cell, resources, index):
+        meta = cell.metadata.get("nbgrader", {})
+        label = meta.get("grade_id", "")[:-len("-check")] if meta.get("grade_id", "").endswith("-check") else None
+        if cell.cell_type != "code" or not meta.get("grade") or meta.get("solution") or label not in self._checks["exercises"]:
+            return super().preprocess_cell(cell, resources, index)
+        failures = self.grade(label, index)
+        if failures:
+            lines = [f"- {m}" for m in failures]
+            cell.outputs = [nbformat_output("error", ename="AssertionError", evalue="\n".join(failures),
+                                            traceback=[f"{len(failures)} of this exercise's checks fail:", *lines])]
+        else:
+            cell.outputs = [nbformat_output("stream", name="stdout", text="Every check of this exercise passes.\n")]
+        cell.execution_count = None
+        return cell, self.resources
+
+    def _ask(self, request, index):
+        """The kernel's reply to ``request`` (``wire.answer``), as JSON data, or ``None``."""
+        import nbformat
+        code = f"{(self._grading / 'wire.py').read_text(encoding='utf-8')}\nimport json\nanswer(json.loads({json.dumps(request)!r}))\n"
+        cell = nbformat.v4.new_code_cell(f"exec({code!r}, {{}})")    # defines no name in the student's namespace
+        original = self.nb.cells[index]
+        try:
+            self.execute_cell(cell, index, store_history=False)
+        finally:
+            self.nb.cells[index] = original          # nbclient puts the cell it ran in the notebook
+        texts = [o["data"][wire.MIME] for o in cell.outputs
+                 if o.get("output_type") == "display_data" and wire.MIME in o.get("data", {})]
+        if not texts or not isinstance(texts[-1], str) or len(texts[-1]) > LARGEST_REPLY:
+            return None
+        try:
+            return json.loads(texts[-1])
+        except ValueError:
+            return None
+
+    def grade(self, label, index):
+        """The failing checks' messages of exercise ``label``, the answers read from the kernel."""
+        exercise = self._checks["exercises"][label]
+
+        def call(name, args):
+            reply = self._ask({"call": name, "args": [wire.encode(a) for a in args],
+                               "without": exercise["without"]}, index)
+            signature = exercise["functions"].get(name, name)
+            if reply is None:
+                raise AnswerFailed(f"{signature} gave no answer (did it run past the time limit?)")
+            if "raised" in reply:
+                raise AnswerFailed(f"{signature} raised {str(reply['raised'])[:40]}: {str(reply.get('message', ''))[:200]}")
+            try:
+                return decode(reply.get("value"), call)
+            except Unreadable as error:
+                raise AnswerFailed(f"{signature} returned {error}: return numbers, arrays or sympy objects") from None
+
+        reply = self._ask({"get": exercise["answers"]}, index) or {}
+        scope = dict(self._setup, np=drawing_numpy(self._draw))
+        failures = []
+        for name in exercise["answers"]:
+            data = reply.get(name, {"missing": True})
+            if isinstance(data, dict) and data.get("missing"):
+                failures.append(f"define {name} in the answer cell above")
+                continue
+            try:
+                scope[name] = decode(data, call)
+            except Unreadable as error:
+                failures.append(f"{name} is {error}, which the grader does not read: give numbers, numpy arrays, "
+                                "sympy objects, tuples or lists of them, or a function")
+                continue
+            if name in exercise["functions"] and not isinstance(scope[name], Answer):
+                failures.append(f"{name} is to be a function, {exercise['functions'][name]}, not a value")
+        if failures:
+            return failures
+        return run_check(label, exercise["check"], scope)
+
+
+def nbformat_output(output_type, **fields):
+    import nbformat
+    return nbformat.v4.new_output(output_type, **fields)
