@@ -11,17 +11,34 @@ EXTRAS = "book"
 
 def install_source(where):
     """The install cell's source.  ``where`` is a ``git+https://...`` address (the book, on Colab or
-    Binder) or the file name of the wheel that sits beside a released assignment."""
-    requirement = f"{DIST}[{EXTRAS}] @ {where}" if where.startswith("git+") else f"./{where}[{EXTRAS}]"
-    return (f"# Where horn is not installed (on Colab, say), install it and what the notebook needs ({EXTRAS} extras).\n"
+    Binder: horn is installed where it is missing) or the file name of the wheel that sits beside a
+    released assignment (horn is installed from it where it is missing or another version is
+    installed, an earlier release's, say)."""
+    if where.startswith("git+"):
+        requirement = f"{DIST}[{EXTRAS}] @ {where}"
+        return (f"# Where horn is not installed (on Colab, say), install it and what the notebook needs ({EXTRAS} extras).\n"
+                "import importlib.metadata\n"
+                "import subprocess\n"
+                "import sys\n"
+                "\n"
+                "try:\n"
+                f"    importlib.metadata.distribution(\"{DIST}\")\n"
+                "except importlib.metadata.PackageNotFoundError:\n"
+                f"    subprocess.run([sys.executable, \"-m\", \"pip\", \"install\", \"--quiet\", \"{requirement}\"], check=True)")
+    version = where.split("-")[1]
+    return (f"# Where horn is missing, or another version than the wheel beside this notebook, install the wheel\n"
+            f"# and what the notebook needs ({EXTRAS} extras).\n"
             "import importlib.metadata\n"
+            "import pathlib\n"
             "import subprocess\n"
             "import sys\n"
             "\n"
             "try:\n"
-            f"    importlib.metadata.distribution(\"{DIST}\")\n"
+            f"    installed = importlib.metadata.version(\"{DIST}\")\n"
             "except importlib.metadata.PackageNotFoundError:\n"
-            f"    subprocess.run([sys.executable, \"-m\", \"pip\", \"install\", \"--quiet\", \"{requirement}\"], check=True)")
+            "    installed = None\n"
+            f"if installed != \"{version}\" and pathlib.Path(\"{where}\").exists():\n"
+            f"    subprocess.run([sys.executable, \"-m\", \"pip\", \"install\", \"--quiet\", \"./{where}[{EXTRAS}]\"], check=True)")
 
 
 def build_wheel(dest):
@@ -32,8 +49,11 @@ def build_wheel(dest):
     the README it names, the ``horn`` package), so that it leaves no ``build/`` or ``*.egg-info``
     in the checkout and two builds at the same time do not share a build folder.  A process that
     builds again from the same sources (``make assignments`` run twice, the tests' mid-term rebuild)
-    gets a copy of the wheel it built before: the key is the content of every file it is made of."""
+    gets a copy of the wheel it built before: the key is the content of every file it is made of.
+    The wheel's version is the project's with that key as its local label (``0.1.0+<12 hex digits>``),
+    so that it changes whenever horn does, and an assignment's install cell replaces an earlier one."""
     import hashlib
+    import re
     import shutil
     import subprocess
     import sys
@@ -53,8 +73,11 @@ def build_wheel(dest):
     with tempfile.TemporaryDirectory() as tmp:
         project = Path(tmp) / "project"
         project.mkdir()
-        for name in ("pyproject.toml", "README.md"):
-            shutil.copy(root / name, project / name)
+        shutil.copy(root / "README.md", project / "README.md")
+        pyproject = (root / "pyproject.toml").read_text(encoding="utf-8")
+        version = re.search(r'^version = "([^"]+)"', pyproject, re.M)
+        (project / "pyproject.toml").write_text(
+            pyproject[:version.start(1)] + f"{version.group(1)}+{key[:12]}" + pyproject[version.end(1):], encoding="utf-8")
         shutil.copytree(root / "horn", project / "horn", ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
         built = Path(tmp) / "wheel"
         result = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation",
