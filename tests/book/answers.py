@@ -148,10 +148,10 @@ ANSWERS = {
         "alternative": "b, q, R, B, E = hs.general_essential()\nadj = hs.reduced(hs.cofactors(E).T)",
     },
     "ex-or-scale": {
-        "wrong": "E, b, R = horn.random_essential(np.random.default_rng(0))\nE_big, b_big = 1e200 * E, -1e200 * b\n"
-                 "R_big = horn.rotation_from_essential(E_big, b_big)",
-        "alternative": "E, b, R = horn.random_essential(np.random.default_rng(0))\nE_big, b_big = E * 1e200, b * 1e200\n"
-                       "R_big = horn.decompose(E_big).R[np.argmin([np.abs(Rk - R).max() for Rk in horn.decompose(E).R])]",
+        "wrong": "def scaled_rotation(E, b, k):\n    return horn.rotation_from_essential(k * E, -k * b)",
+        "alternative": "def scaled_rotation(E, b, k):\n    E_big = E * k\n"
+                       "    return horn.decompose(E_big).R[np.argmin([np.abs(Rk - horn.rotation_from_essential(E, b)).max()\n"
+                       "                                              for Rk in horn.decompose(E).R])]",
     },
     # 09 solutions
     "ex-sol-axis": {
@@ -249,15 +249,16 @@ ANSWERS = {
     # 13 least squares
     "ex-ls-sign": {
         "wrong": "s_ = horn.synthetic_scene(np.random.default_rng(20), 50)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
-                 "l_, r_ = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\nfit = horn.relative_orientation(l_, r_)\n"
-                 "b_fit = fit.b\nt_ = horn.coplanarity_terms(l_, r_, fit.b, fit.R)[0]\n"
+                 "l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\nfit = horn.relative_orientation(l, r)\n"
+                 "b_fit = fit.b\nt_ = horn.coplanarity_terms(l, r, fit.b, fit.R)[0]\n"
                  "cost_plus = cost_minus = float(np.sum(t_**2))\nb_other = fit.b",
         "alternative": "s_ = horn.synthetic_scene(np.random.default_rng(30), 50)\np_l, p_r = noisy_pixels(s_, 1.0)\n"
-                       "l_, r_ = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\n"
-                       "fit = horn.relative_orientation(l_, r_, weights='none')\nb_fit = fit.b\n"
+                       "l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\n"
+                       "l, r = l / np.linalg.norm(l, axis=1)[:, None], r / np.linalg.norm(r, axis=1)[:, None]\n"
+                       "fit = horn.relative_orientation(l, r)\nb_fit = fit.b\n"
                        "cost_plus = float(np.sum(fit.residuals**2))\n"
-                       "cost_minus = float(np.sum(horn.relative_orientation(l_, r_, b0=-fit.b, R0=fit.R, weights='none').residuals**2))\n"
-                       "b_other = -horn.relative_orientation(l_, r_, b0=fit.b, R0=fit.R, weights='none').b",
+                       "cost_minus = float(np.sum(horn.relative_orientation(l, r, b0=-fit.b, R0=fit.R).residuals**2))\n"
+                       "b_other = -horn.relative_orientation(l, r, b0=fit.b, R0=fit.R).b",
     },
     "ex-ls-residual": {
         "wrong": "rms_predicted = np.sqrt(2) / f         # the noise of both images added\n"
@@ -283,10 +284,11 @@ ANSWERS = {
                        "except ValueError as e:\n    why = str(e).split(':')[0]",
     },
     "ex-degen-two-planes": {
-        "wrong": "rank_two_planes = 6",
-        "alternative": "s_ = horn.synthetic_scene(np.random.default_rng(9), 24)\n"
-                       "P_ = np.concatenate([s_.l[:12] * 2.5, s_.l[12:] * 7.0])\n"
-                       "rank_two_planes = int(horn.eight_point_rank(P_, (P_ - s_.b) @ s_.R)[0])",
+        "wrong": "def rank_two_planes(scene, z1, z2):\n    P = scene.l * z1\n"
+                 "    return int(horn.eight_point_rank(P, (P - scene.b) @ scene.R)[0])",
+        "alternative": "def rank_two_planes(scene, z1, z2):\n    n = len(scene.l)\n"
+                       "    depth = np.where(np.arange(n) < n // 2, z1, z2)\n    P = scene.l * depth[:, None]\n"
+                       "    r = (P - scene.b) @ scene.R\n    return int(horn.eight_point_rank(P, r / r[:, 2:])[0])",
     },
     "ex-degen-centres": {
         "wrong": "M = sp.Matrix(3, 3, sp.symbols('m0:9', real=True))\nb = hs.vector('b')\n"
@@ -394,6 +396,26 @@ MORE = {
                               "fit = horn.relative_orientation(horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K))\n"
                               "rms_measured = float(np.sqrt(np.mean(fit.residuals**2)))"),
                        (False, "rms_predicted = 1e-3\nrms_measured = 0.9e-3")],
+    # the baseline as a default argument; and the form's expression typed in with the set-up's name
+    "ex-degen-centres": [(True, "M = sp.Matrix(3, 3, sp.symbols('m0:9', real=True))\n"
+                                "def form(P, base=hs.vector('b')):\n    return (P.T * M * (P - base))[0]\n\n"
+                                "at_left, at_right = form(sp.zeros(3, 1)), form(hs.vector('b'))\nprint(at_left, at_right)")],
+    # the unit-z rays that rays_from_pixels returns, as the chapter's all_methods fits them
+    "ex-ls-sign": [(True, "p_l, p_r = noisy_pixels(horn.synthetic_scene(np.random.default_rng(20), 50), 1.0)\n"
+                          "l, r = horn.rays_from_pixels(p_l, K), horn.rays_from_pixels(p_r, K)\nfit = horn.relative_orientation(l, r)\n"
+                          "b_fit = fit.b\nw = horn.horn_weights(l, r, fit.b, fit.R)\n"
+                          "cost_plus = np.sum(w * horn.coplanarity_terms(l, r, fit.b, fit.R)[0] ** 2)\n"
+                          "cost_minus = np.sum(w * horn.coplanarity_terms(l, r, -fit.b, fit.R)[0] ** 2)\n"
+                          "b_other = horn.relative_orientation(l, r, b0=-fit.b, R0=fit.R).b")],
+    # the library's function itself, a call of it, and a value where a function is asked for
+    "ex-notation-transpose": [(False, "swapped = horn.swap_cameras"),
+                              (False, "def swapped(b, R):\n    return horn.swap_cameras(b, R)"),
+                              (False, "_, b0, R0 = horn.random_essential(np.random.default_rng(0))\nswapped = horn.swap_cameras(b0, R0)")],
+    # (R, b) where the statement asks for (b, R)
+    "ex-notation-colmap": [(False, "def paper_pose(R1, t1, R2, t2):\n    R = R2 @ R1.T\n    return R, t2 - R @ t1")],
+    # the rank typed in; and the rotation typed in
+    "ex-degen-two-planes": [(False, "def rank_two_planes(scene, z1, z2):\n    return 8")],
+    "ex-or-scale": [(False, "def scaled_rotation(E, b, k):\n    return np.eye(3)")],
     # the value typed in
     "ex-ls-tangent": [(False, "b_unit, u1, u2 = (hs.general_pose()[2][:, k] for k in range(3))\n"
                               "d1, d2 = sp.symbols('delta_1 delta_2', real=True)\nstep = d1 * u1 + d2 * u2\n"
