@@ -81,7 +81,7 @@ assignments: $(STAMP)
 
 formgrader: $(STAMP)
 	test -f $(COURSE)/nbgrader_config.py || $(MAKE) assignments
-	cd $(COURSE) && $(WITH_VENV) jupyter-lab --ServerApp.default_url=/formgrader --allow-root
+	cd $(COURSE) && $(WITH_VENV) jupyter-lab --LabApp.default_url=/formgrader --allow-root
 
 lab: $(STAMP)
 	$(VENV)/bin/jupyter-lab book

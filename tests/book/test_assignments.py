@@ -49,6 +49,8 @@ CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exer
 EXERCISES = {name: course.exercises(nbformat.read(ROOT / "book" / f"{name}.ipynb", 4)) for name in CHAPTERS}
 #: The time limit of each cell when the tests grade, half nbgrader's default of 30 s.
 TIMEOUT = 15
+#: The entropy the tests' grading mixes into the checks' seeds: the same inputs in every run, others than the book's.
+SALT = 20261225
 
 #: One chapter's assignment at a time, each on one worker (``--dist loadgroup``), graded once.
 BY_CHAPTER = [pytest.param(name, marks=pytest.mark.xdist_group(f"assignment-{name}")) for name in CHAPTERS]
@@ -97,7 +99,8 @@ def course_root(tmp_path_factory):
     root = tmp_path_factory.mktemp("course")
     assert course.assignments(root) == CHAPTERS
     with open(root / "nbgrader_config.py", "a", encoding="utf-8") as config:
-        config.write(f"c.Execute.timeout = {TIMEOUT}   # the tests grade with half nbgrader's default\n")
+        config.write(f"c.Execute.timeout = {TIMEOUT}   # the tests grade with half nbgrader's default\n"
+                     f"c.GradedExecute.salt = {SALT}   # the tests draw the same inputs in every run\n")
     return root
 
 
@@ -189,7 +192,7 @@ def test_assignments_carry_nbgrader_metadata(tmp_path):
             if kind == "answer":
                 assert meta["solution"] and not meta["grade"] and "### BEGIN SOLUTION" in cell.source
             elif kind == "check":
-                assert meta["grade"] and meta["locked"] and meta["points"] == 1 and "### BEGIN HIDDEN TESTS" in cell.source
+                assert meta["grade"] and meta["locked"] and meta["points"] == 1 and course.GRADED in cell.source
             elif kind == "written":
                 assert meta["grade"] and meta["solution"] and cell.cell_type == "markdown" and meta["points"] == 1
             else:
@@ -284,21 +287,25 @@ def test_feedback_says_what_is_wrong_and_shows_no_hidden_test(graded):
     lines = [line.strip() for v in values.values() for line in v.splitlines() if len(line.strip()) > 12]
     for student in graded.students:
         text = _feedback(root, student, name)
-        assert "BEGIN HIDDEN TESTS" not in text and "grading.failure" not in text, f"{student}: the hidden test shows"
+        assert "BEGIN HIDDEN TESTS" not in text and "grading" not in text.lower().replace("graded", ""), \
+            f"{student}: the grading shows"
         own = "\n".join(c.source for c in _cells(root, f"submitted/{student}", name))   # the student's own lines
         shown = [line for line in lines if line in text and line not in own]
         assert not shown, f"{name}, {student}'s feedback shows a graded check: {shown[0]}"
     text = _feedback(root, "wrong", name)
     autograded = {c.metadata["nbgrader"]["grade_id"]: c for c in _cells(root, "autograded/wrong", name)}
-    for label, _, _, check in EXERCISES[name]:
+    for label, _, solution, check in EXERCISES[name]:
         assert gradebook.find_grade(f"{label}-check", name, name, "wrong").score == 0
         errors = [o for o in autograded[f"{label}-check"].outputs if o["output_type"] == "error"]
         messages = [n.msg.value for n in _asserts(check)] + [f"define {n} in the answer cell above"
                                                              for n in course.names_read(check)]
-        said = errors[0]["evalue"] if errors else ""
-        assert said in messages or said.startswith(f"{label}: your answer could not be checked"), \
-            f"{label}: the wrong answer's feedback says {said!r}, not one of the check's messages"
-        assert f"{errors[0]['ename']}: {said}" in text, f"{label}: the message is not in the feedback"
+        signatures = tuple(course.functions(solution).values()) or ("your answer could not be checked",)
+        said = errors[0]["evalue"].splitlines() if errors else []
+        assert said, f"{label}: the wrong answer's feedback names no failed check"
+        for line in said:
+            assert line in messages or line.startswith(("your answer could not be checked", *signatures)), \
+                f"{label}: the wrong answer's feedback says {line!r}, not one of the check's messages"
+            assert line in text, f"{label}: the message {line!r} is not in the feedback"
 
 
 @pytest.mark.parametrize("graded", BY_CHAPTER, indirect=True)
@@ -359,21 +366,19 @@ def test_a_copied_course_directory_is_its_own_course(tmp_path):
     assert "term-1" not in (tmp_path / "term-2" / "nbgrader_config.py").read_text()
 
 
-def test_the_half_angle_form_decides_trigonometric_answers_exactly(monkeypatch):
+def test_the_half_angle_form_decides_trigonometric_answers_exactly():
     """A rotation written with sp.cos and sp.sin passes a right check and fails a wrong one."""
     import sympy as sp
     from horn import symbolic as hs
     th = sp.Symbol("theta", real=True)
     U = sp.Matrix([[sp.cos(th), -sp.sin(th), 0], [sp.sin(th), sp.cos(th), 0], [0, 0, 1]])
-    monkeypatch.setattr(grading, "_checks", lambda: {
-        "right": "assert hs.is_zero(U * U.T - sp.eye(3)), 'not orthogonal'",
-        "wrong": "assert hs.is_zero(U * U - sp.eye(3)), 'U squared is not I'"})
     namespace = {"U": U, "sp": sp, "hs": hs}
-    assert grading.failure("right", namespace) is None
-    assert grading.failure("wrong", namespace) == "U squared is not I"
+    assert grading.run_check("right", "assert hs.is_zero(U * U.T - sp.eye(3)), 'not orthogonal'", dict(namespace)) == []
+    assert grading.run_check("wrong", "assert hs.is_zero(U * U - sp.eye(3)), 'U squared is not I'", dict(namespace)) == \
+        ["U squared is not I"]
 
 
-def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand(monkeypatch):
+def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand():
     """The tolerance of the exercise's measurement follows its statistics: the book's method, on
     1,000 scenes made as the exercise makes them, with the plain and the corrected prediction."""
     import horn
@@ -388,11 +393,10 @@ def test_ex_ls_residual_fails_a_correct_method_on_at_most_one_seed_in_a_thousand
         l.append(horn.rays_from_pixels(horn.pixels_from_rays(scene.l, K) + rng.normal(0.0, 1.0, (100, 2)), K))
         r.append(horn.rays_from_pixels(horn.pixels_from_rays(scene.r, K) + rng.normal(0.0, 1.0, (100, 2)), K))
     residuals = horn.relative_orientation(np.stack(l), np.stack(r)).residuals
-    monkeypatch.setattr(grading, "_checks", lambda: {"ex-ls-residual": values})
     for predicted in (1e-3, np.sqrt(0.95) * 1e-3):
-        failed = sum(grading.failure("ex-ls-residual", {
+        failed = sum(bool(grading.run_check("ex-ls-residual", values, {
             "np": np, "rms_predicted": predicted, "fit": SimpleNamespace(residuals=res),
-            "rms_measured": float(np.sqrt(np.mean(res**2)))}) is not None for res in residuals)
+            "rms_measured": float(np.sqrt(np.mean(res**2)))})) for res in residuals)
         assert failed <= 1, f"{failed} of 1000 correct measurements fail"
 
 
@@ -423,8 +427,10 @@ def test_course_edition_keeps_no_solution(tmp_path):
 
 
 def test_the_formgrader_serves_the_course(tmp_path):
-    """``make formgrader`` (JupyterLab started in the course directory) serves nbgrader's formgrader
-    on this course: its API lists every assignment of the released course."""
+    """``make formgrader`` (JupyterLab started in the course directory, as the Makefile starts it) serves
+    nbgrader's formgrader on this course: its API lists every assignment of the released course, the
+    server's front page leads to it, and nbgrader finds its exchange folder inside the course."""
+    import http.client
     import json
     import os
     import socket
@@ -439,7 +445,7 @@ def test_the_formgrader_serves_the_course(tmp_path):
         port = s.getsockname()[1]
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     lab = subprocess.Popen([str(Path(sys.executable).parent / "jupyter-lab"), "--no-browser", f"--port={port}",
-                            "--ServerApp.ip=127.0.0.1", "--IdentityProvider.token=term", "--ServerApp.default_url=/formgrader",
+                            "--ServerApp.ip=127.0.0.1", "--IdentityProvider.token=term", "--LabApp.default_url=/formgrader",
                             "--allow-root"],
                            cwd=tmp_path, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
@@ -452,7 +458,15 @@ def test_the_formgrader_serves_the_course(tmp_path):
                 time.sleep(0.5)
         else:
             pytest.fail(f"the formgrader did not answer: {lab.stderr.read1().decode()[-2000:] if lab.poll() else ''}")
+        front = http.client.HTTPConnection("127.0.0.1", port, timeout=30)
+        front.request("GET", "/?token=term")
+        landed = front.getresponse().getheader("Location", "")        # where the front page sends a browser
+        front.close()
     finally:
         lab.terminate()
-        lab.wait(timeout=30)
+        log = lab.communicate(timeout=30)[1].decode()
     assert name in [a["name"] for a in listed] and all(a["source_path"] for a in listed if a["name"] == name)
+    assert landed.split("?")[0].endswith("/formgrader"), f"the front page leads to {landed}"
+    assert "Unwritable" not in log and (tmp_path / "exchange").is_dir(), [l for l in log.splitlines() if "exchange" in l]
+    make = (ROOT / "Makefile").read_text(encoding="utf-8")
+    assert "jupyter-lab --LabApp.default_url=/formgrader" in make, "the test starts JupyterLab as make formgrader does not"

@@ -196,3 +196,26 @@ def test_released_assignment_runs_in_a_fresh_venv(name, released, fresh, tmp_pat
     shown = fresh.run("-m", "pip", "show", "horn", cwd=folder)
     assert shown.returncode != 0 and "not found" in shown.stderr.lower(), \
         f"pip show horn finds a package: the unrelated horn was installed\n{shown.stdout}"
+
+
+def test_the_install_cell_replaces_another_version_of_horn(released, fresh, tmp_path):
+    """A student who installed an earlier release's horn gets the wheel's: the install cell installs it
+    wherever the installed version is not the wheel's (whose version carries a hash of horn's sources)."""
+    old = tmp_path / "old"
+    (old / "horn").mkdir(parents=True)
+    (old / "horn" / "__init__.py").write_text("EARLIER = True\n", encoding="utf-8")
+    (old / "pyproject.toml").write_text(f'[project]\nname = "{distribution.DIST}"\nversion = "0.0.1"\n'
+                                        '[tool.setuptools]\npackages = ["horn"]\n', encoding="utf-8")
+    done = fresh.run("-m", "pip", "install", "--quiet", "--no-deps", str(old))
+    assert done.returncode == 0, done.stderr[-2000:]
+    name = CHAPTERS[0]
+    folder = tmp_path / name
+    shutil.copytree(released / "release" / name, folder)
+    wheel = next(folder.glob("*.whl")).name
+    assert re.fullmatch(r"horn_essential_matrix-\d+\.\d+\.\d+\+[0-9a-f]{12}-py3-none-any\.whl", wheel), wheel
+    install = next(c for c in nbformat.read(folder / f"{name}.ipynb", 4).cells if c.cell_type == "code").source
+    done = fresh.run("-c", install, cwd=folder)
+    assert done.returncode == 0, done.stderr[-2000:]
+    version = fresh.run("-c", f"import importlib.metadata as m; print(m.version({distribution.DIST!r}))", cwd=folder)
+    assert version.stdout.strip() == wheel.split("-")[1], version.stdout
+    assert fresh.missing(["horn.symbolic"], cwd=folder) == [], "the earlier horn is still installed"
