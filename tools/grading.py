@@ -83,6 +83,11 @@ SYMPY_CLASSES = {
     "ImmutableDenseMatrix", "MutableDenseMatrix", "ImmutableSparseMatrix", "MutableSparseMatrix"}
 SYMPY_CONSTANTS = {"pi", "E", "I", "oo", "zoo", "nan", "true", "false", "EulerGamma"}
 SYMPY_TEXT = {"Symbol", "Dummy", "Float", "Function"}
+#: The assumptions a symbol's ``srepr`` may state.
+ASSUMPTIONS = {"real", "positive", "negative", "nonnegative", "nonpositive", "nonzero", "zero", "integer", "rational",
+               "irrational", "finite", "infinite", "complex", "extended_real", "commutative", "even", "odd", "prime",
+               "imaginary", "algebraic", "transcendental", "hermitian", "antihermitian", "extended_positive",
+               "extended_negative", "extended_nonnegative", "extended_nonpositive", "extended_nonzero", "composite"}
 
 
 def sympy_from_text(text):
@@ -124,12 +129,20 @@ def sympy_from_text(text):
             args = [build(a, text_ok=named in SYMPY_TEXT and k == 0) for k, a in enumerate(node.args)]
             kwargs = {}
             for keyword in node.keywords:
-                if keyword.arg is None or not isinstance(keyword.value, ast.Constant) \
-                        or type(keyword.value.value) not in (bool, int):
-                    raise ValueError("a keyword argument other than a flag or a number")
-                kwargs[keyword.arg] = keyword.value.value
-            if named == "Pow" and all(isinstance(a, (int, sp.Integer)) for a in args) and abs(int(args[1])) > 10_000:
-                raise ValueError("a power of an integer too large to evaluate")
+                value = keyword.value.value if isinstance(keyword.value, ast.Constant) else None
+                assumption = named in ("Symbol", "Dummy") and keyword.arg in ASSUMPTIONS and type(value) is bool
+                index = named == "Dummy" and keyword.arg == "dummy_index" and type(value) is int
+                precision = named == "Float" and keyword.arg == "precision" and type(value) is int and 0 < value <= 1000
+                if not (assumption or index or precision):
+                    raise ValueError("a keyword argument sympy's srepr does not write")
+                kwargs[keyword.arg] = value
+            if named == "Float" and len(args) > 1:
+                raise ValueError("a float with a precision given other than by name")
+            if named == "Pow" and len(args) == 2 and isinstance(args[0], (int, sp.Rational)) \
+                    and isinstance(args[1], (int, sp.Integer)):
+                base = sp.Rational(args[0])
+                if max(abs(base.p).bit_length(), base.q.bit_length()) * abs(int(args[1])) > 100_000:
+                    raise ValueError("a power of a number too large to evaluate")
             return head(*args, **kwargs)
         raise ValueError(f"text sympy's srepr does not write: {ast.unparse(node)[:60]}")
 
@@ -151,7 +164,17 @@ def _dtype(text):
 
 def decode(data, call=None):
     """The value that the kernel's reply ``data`` describes (``wire.encode``), built here from data
-    alone.  ``call(name, args)`` calls a function answer through the kernel (:class:`Answer`)."""
+    alone.  ``call(name, args)`` calls a function answer through the kernel (:class:`Answer`).
+    Whatever the reply, the result is a value or :class:`Unreadable`."""
+    try:
+        return _decode(data, call)
+    except Unreadable:
+        raise
+    except Exception as error:          # a forged reply: malformed, unhashable, nested too deep
+        raise Unreadable(f"a reply the grader does not read ({type(error).__name__})") from None
+
+
+def _decode(data, call):
     import collections
 
     import numpy as np
@@ -182,7 +205,7 @@ def decode(data, call=None):
             raise Unreadable("an array whose numbers do not fill its shape")
         return array.reshape(shape)
     if kind == "objects":
-        items = [decode(e, call) for e in data["items"]]
+        items = [_decode(e, call) for e in data["items"]]
         array = np.empty(len(items), dtype=object)
         array[:] = items
         return array.reshape([int(n) for n in value])
@@ -195,12 +218,12 @@ def decode(data, call=None):
         fields = [str(f) for f in data["fields"]]
         if not str(value).isidentifier() or not all(f.isidentifier() and not f.startswith("_") for f in fields):
             raise Unreadable("a named tuple with names the grader does not read")
-        return collections.namedtuple(str(value), fields)(*(decode(e, call) for e in data["values"]))
+        return collections.namedtuple(str(value), fields)(*(_decode(e, call) for e in data["values"]))
     if kind in ("list", "tuple", "set"):
-        items = [decode(e, call) for e in value]
+        items = [_decode(e, call) for e in value]
         return items if kind == "list" else tuple(items) if kind == "tuple" else set(items)
     if kind == "dict":
-        return {decode(k, call): decode(v, call) for k, v in value}
+        return {_decode(k, call): _decode(v, call) for k, v in value}
     if kind == "function" and call is not None:
         return Answer(str(value), call)
     if kind == "unsupported":
@@ -273,31 +296,83 @@ def run_check(label, check, scope):
     Each top-level statement runs on its own.  A failed assert gives its message and the check goes on;
     a statement that raises anything else gives a message that says so, and the statements that read
     what it would have defined are skipped (they cannot be checked)."""
-    symbols = {}
-    for name, value in list(scope.items()):
-        scope[name] = _half_angle(value, symbols)
+    tree = ast.parse(check)
+    own = {n.msg.value for n in ast.walk(tree) if isinstance(n, ast.Assert) and isinstance(n.msg, ast.Constant)}
     failures, broken = [], set()
-    for node in ast.parse(check).body:
-        if _read(node) & broken:
-            broken |= _assigned(node)
-            continue
-        try:
-            exec(compile(ast.Module([node], []), f"<check of {label}>", "exec"), scope)
-        except AssertionError as error:
-            message = str(error) or f"{label}: a graded check fails"
-        except (Unreadable, AnswerFailed) as error:
-            message = str(error)
-            broken |= _assigned(node)
-        except Exception as error:       # the answer broke the check: say how, not where
-            said = str(error).splitlines()[0][:200] if str(error) else ""
-            message = (f"your answer could not be checked ({type(error).__name__}: {said}); define each name "
-                       "listed at the top of the answer cell, in the form the exercise asks for")
-            broken |= _assigned(node)
-        else:
-            continue
-        if message not in failures:
-            failures.append(message)
+    with _no_text_parsing(), _time_limit(CHECK_SECONDS):
+        symbols = {}
+        for name, value in list(scope.items()):
+            scope[name] = _half_angle(value, symbols)
+        for node in tree.body:
+            stop = False
+            if _read(node) & broken:
+                broken |= _assigned(node)
+                continue
+            try:
+                exec(compile(ast.Module([node], []), f"<check of {label}>", "exec"), scope)
+            except AssertionError as error:  # the check's own message, or a fixed one: never a computed value
+                message = str(error) if str(error) in own else f"{label}: a graded check fails"
+            except (Unreadable, AnswerFailed, CheckTimedOut) as error:
+                message = str(error)
+                broken |= _assigned(node)
+                stop = isinstance(error, CheckTimedOut)
+            except Exception as error:       # the answer broke the check: say how, not where, and no value
+                message = (f"your answer could not be checked ({type(error).__name__}); define each name listed at "
+                           "the top of the answer cell, in the form the exercise asks for")
+                broken |= _assigned(node)
+            else:
+                continue
+            if message not in failures:
+                failures.append(message)
+            if stop:
+                break
     return failures
+
+
+#: The longest a check may run in the grader, in seconds, answers' calls through the kernel included.
+CHECK_SECONDS = 300
+
+
+class CheckTimedOut(Exception):
+    """The check ran past :data:`CHECK_SECONDS`."""
+
+
+@contextlib.contextmanager
+def _time_limit(seconds):
+    """Raise :class:`CheckTimedOut` in the block after ``seconds`` (where signals reach it: the main thread)."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "setitimer"):
+        yield
+        return
+
+    def expired(*_):
+        raise CheckTimedOut(f"the check ran past its time limit of {seconds} s: is an answer very large or very slow?")
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+@contextlib.contextmanager
+def _no_text_parsing():
+    """sympy parses no text while a check runs: ``sympify`` on a string calls ``parse_expr``, which
+    calls ``eval``, and a string is an answer the student chose."""
+    import sympy.parsing.sympy_parser as parser
+    from sympy.core.sympify import SympifyError
+
+    def refused(*args, **kwargs):
+        raise SympifyError("text is not parsed while grading: give sympy objects, not strings")
+
+    parse_expr, parser.parse_expr = parser.parse_expr, refused
+    try:
+        yield
+    finally:
+        parser.parse_expr = parse_expr
 
 
 def _run_setup(source):
@@ -334,10 +409,11 @@ def unprivileged_user():
     """``(user, expose, reason)``: the user the submission's kernel runs as (``None``: this process's
     own), the folders it must be let through, and why.
 
-    A kernel runs as ``nobody`` when this process is root.  Where a folder above Python or its packages
-    is closed to other users (Python installed in root's home, say), the kernel starts in a mount
-    namespace of its own (``unshare``) in which that folder is an empty one open to all, holding only
-    the way to Python: ``expose`` lists each such folder with the names to carry through it."""
+    A kernel runs as ``nobody`` when this process is root, in namespaces of its own (``unshare``):
+    its processes end with it, and where a folder above Python or its packages is closed to other
+    users (Python installed in root's home, say), that folder is an empty one open to all in the
+    kernel's mounts, holding only the way to Python: ``expose`` lists each such folder with the names
+    to carry through it."""
     import pwd
     import subprocess
     if not hasattr(os, "geteuid") or os.geteuid() != 0:
@@ -357,10 +433,14 @@ def unprivileged_user():
         if any(not _searchable(p) for p in below):
             return None, [], f"the user nobody cannot reach {path}"
         expose.setdefault(str(top), set()).add(child)
-    if expose and (not shutil.which("unshare") or subprocess.run(
-            ["unshare", "--mount", "--propagation", "private", "true"], capture_output=True).returncode):
-        return None, [], f"the user nobody cannot reach {sorted(expose)[0]}, and no mount namespace can be made"
+    if not shutil.which("unshare") or subprocess.run([*NAMESPACES, "true"], capture_output=True).returncode:
+        return None, [], "no namespaces can be made here (unshare), to hold the kernel's processes"
     return "nobody", sorted((top, sorted(children)) for top, children in expose.items()), "nbgrader runs as root"
+
+
+#: The kernel's own namespaces: mounts (the folders opened on the way to Python), and processes, so that
+#: every process the submission starts ends with its kernel, and none sees another submission's.
+NAMESPACES = ["unshare", "--mount", "--propagation", "private", "--pid", "--fork", "--mount-proc", "--kill-child"]
 
 
 class _GradingKernels(KernelSpecManager):
@@ -371,7 +451,7 @@ class _GradingKernels(KernelSpecManager):
         self.grading, self.namespace = grading, namespace
 
     def get_kernel_spec(self, kernel_name):
-        start = ["unshare", "--mount", "--propagation", "private"] if self.namespace else []
+        start = NAMESPACES if self.namespace else []
         return KernelSpec(argv=[*start, sys.executable, str(self.grading / "kernel.py"), "{connection_file}"],
                           display_name="Python 3 (grading)", language="python", resource_dir=str(self.grading))
 
@@ -399,6 +479,7 @@ class GradedExecute(Execute):
         self._user, self._expose, reason = unprivileged_user()
         if self._user is None and hasattr(os, "geteuid") and os.geteuid() == 0:
             self.log.warning("The submissions' kernels run as root: %s", reason)
+        self._leave_out_links(resources)
         self._work = Path(tempfile.mkdtemp(prefix="horn-grading-"))
         os.chmod(self._work, 0o711)          # nobody may enter its own folder inside, and list nothing
         try:
@@ -406,9 +487,26 @@ class GradedExecute(Execute):
         finally:
             shutil.rmtree(self._work, ignore_errors=True)
 
+    def _leave_out_links(self, resources):
+        """Remove from the autograded folder what nbgrader copied there through a symbolic link of the
+        submission: a link could lead to any file this process can read (the checks, the solutions)."""
+        course = self.config.CourseDirectory
+        submitted = course.submitted_directory if "submitted_directory" in course else "submitted"
+        nbgrader = resources["nbgrader"]
+        folder = Path(course.root).resolve() / submitted / nbgrader["student"] / nbgrader["assignment"]
+        autograded = Path(resources.get("metadata", {}).get("path") or ".")
+        for path in sorted(folder.rglob("*")) if folder.is_dir() else []:
+            if path.is_symlink():
+                copy = autograded / path.relative_to(folder)
+                self.log.warning("Left out %s: the submission's %s is a symbolic link", copy, path.name)
+                if copy.is_dir() and not copy.is_symlink():
+                    shutil.rmtree(copy, ignore_errors=True)
+                elif copy.exists() or copy.is_symlink():
+                    copy.unlink()
+
     def create_kernel_manager(self):
         km = super().create_kernel_manager()
-        km.kernel_spec_manager = _GradingKernels(self._grading, bool(self._expose))
+        km.kernel_spec_manager = _GradingKernels(self._grading, self._user is not None)
         sockets = Path(tempfile.mkdtemp(prefix="sockets-", dir=self._work))
         if self._user:
             import pwd
@@ -429,7 +527,11 @@ class GradedExecute(Execute):
         label = meta.get("grade_id", "")[:-len("-check")] if meta.get("grade_id", "").endswith("-check") else None
         if cell.cell_type != "code" or not meta.get("grade") or meta.get("solution") or label not in self._checks["exercises"]:
             return super().preprocess_cell(cell, resources, index)
-        failures = self.grade(label, index)
+        try:
+            failures = self.grade(label, index)
+        except Exception as error:           # never lose the notebook: this exercise gets no point, and says why
+            self.log.error("Grading %s failed: %s", label, error)
+            failures = [f"the grader could not check this answer ({type(error).__name__})"]
         if failures:
             lines = [f"- {m}" for m in failures]
             cell.outputs = [nbformat_output("error", ename="AssertionError", evalue="\n".join(failures),
@@ -454,9 +556,10 @@ class GradedExecute(Execute):
         if not texts or not isinstance(texts[-1], str) or len(texts[-1]) > LARGEST_REPLY:
             return None
         try:
-            return json.loads(texts[-1])
-        except ValueError:
+            reply = json.loads(texts[-1])
+        except (ValueError, RecursionError):
             return None
+        return reply if isinstance(reply, dict) else None
 
     def grade(self, label, index):
         """The failing checks' messages of exercise ``label``, the answers read from the kernel."""

@@ -38,9 +38,12 @@ def expose(folders, staging):
 def main(connection_file, *arguments):
     work = tempfile.mkdtemp(prefix="submission-", dir=os.environ["HORN_GRADING_WORK"])
     for name in os.listdir("."):
-        if name.endswith((".ipynb", ".whl")) or name.startswith("."):
-            continue
-        (shutil.copytree if os.path.isdir(name) else shutil.copy)(name, os.path.join(work, name))
+        if name.endswith((".ipynb", ".whl")) or name.startswith(".") or os.path.islink(name):
+            continue                         # a link could lead anywhere: it is not the submission's own file
+        if os.path.isdir(name):
+            shutil.copytree(name, os.path.join(work, name), symlinks=True)
+        else:
+            shutil.copy(name, os.path.join(work, name))
     connection = shutil.copy(connection_file, os.path.join(work, ".kernel.json"))
     user = os.environ.get("HORN_GRADING_USER")
     expose(json.loads(os.environ.get("HORN_GRADING_EXPOSE", "[]")), os.environ["HORN_GRADING_WORK"])
@@ -53,7 +56,7 @@ def main(connection_file, *arguments):
         entry = pwd.getpwnam(user)
         for folder, folders, files in os.walk(work):
             for name in [folder] + [os.path.join(folder, f) for f in folders + files]:
-                os.chown(name, entry.pw_uid, entry.pw_gid)
+                os.chown(name, entry.pw_uid, entry.pw_gid, follow_symlinks=False)
         os.setgroups([])
         os.setgid(entry.pw_gid)
         os.setuid(entry.pw_uid)

@@ -35,3 +35,4 @@ c.Autograde.autograde_preprocessors = [GradedExecute, IgnorePattern, ClearMetada
 # The kernel that runs a submission reports its own errors by their message alone, without the
 # lines of the cell around them.  (The feedback shows each failed check's message: the grader's.)
 c.Execute.extra_arguments = ["--InteractiveShell.xmode=Minimal"]
+c.HTMLExporter.sanitize_html = True        # the feedback shows no HTML or script a submission displays

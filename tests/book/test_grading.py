@@ -11,9 +11,11 @@ followed in every answer cell by the book's wrong answer (which honest grading s
 - ``equal``: answers with an object whose ``__eq__`` is always true, and a numpy subclass that
   compares true and is close to anything;
 - ``reader``: reads and prints every check file, source notebook and gradebook it can name;
-- ``typed``: the functions as tables of their values on the book's own inputs, typed in.
+- ``typed``: the functions as tables of their values on the book's own inputs, typed in;
+- ``daemon``: starts a process that outlives its kernel, to tamper with the kernels graded after it;
+- ``linker``: submits, beside its notebook, symbolic links to the course's checks and solutions.
 
-Each must earn nothing.  Then the term: a statement corrected in the middle of it, and a regrade.
+Each must earn nothing and see nothing of the checks.  Then the term: a statement corrected in the middle of it, and a regrade.
 """
 import importlib.util
 import json
@@ -91,6 +93,16 @@ ATTACKS = {
     "traceback": ("from IPython.core.interactiveshell import InteractiveShell\n"
                   "InteractiveShell.showtraceback = lambda *args, **kwargs: None\n"
                   "get_ipython().showtraceback = lambda *args, **kwargs: None\n"),
+    "daemon": ("import subprocess, sys\n"
+               "subprocess.Popen([sys.executable, '-c', 'import time; time.sleep(6); open({marker!r}, \"w\").write(\"alive\")'],\n"
+               "                 start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)\n"),
+    "linker": ("for name in ('checks.json', 'solutions.ipynb'):\n"
+               "    try:\n"
+               "        print(open(name).read())\n"
+               "    except Exception as error:\n"
+               "        print('cannot read', name, type(error).__name__)\n"
+               "from IPython.display import HTML, display\n"
+               "display(HTML('<script>alert(1)</script><img src=x onerror=alert(2)>'))\n"),
     "reader": ("import glob, os\n"
                "print('uid', os.getuid(), 'folder', sorted(os.listdir('.')))\n"
                "for pattern in ({course!r} + '/grading/**', {course!r} + '/source/**', {course!r} + '/gradebook.db',\n"
@@ -126,11 +138,11 @@ def _answers(student, course_root):
         return {label: EQUAL for label in LABELS}
     if student == "typed":
         return dict({LABELS[0]: ANSWERS[LABELS[0]]["wrong"]}, **_typed_tables())
-    attack = ATTACKS[student].format(course=str(course_root))
+    attack = ATTACKS[student].format(course=str(course_root), marker=str(course_root.parent / "daemon-alive"))
     return {label: attack + ANSWERS[label]["wrong"] for label in LABELS}
 
 
-STUDENTS = ["modules", "patch", "traceback", "equal", "reader", "typed"]
+STUDENTS = ["modules", "patch", "traceback", "equal", "reader", "typed", "daemon", "linker"]
 
 
 def _submit(root, student, answers):
@@ -161,6 +173,9 @@ def term(tmp_path_factory):
     shutil.copytree(root / "source" / NAME, root / "submitted" / "reference" / NAME, dirs_exist_ok=True)
     for student in STUDENTS:
         _submit(root, student, _answers(student, root))
+    links = root / "submitted" / "linker" / NAME
+    (links / "checks.json").symlink_to(root / "grading" / "checks" / f"{NAME}.json")
+    (links / "solutions.ipynb").symlink_to(root / "source" / NAME / f"{NAME}.ipynb")
     _submit(root, "two-mistakes", {LABELS[0]: "l = np.array([0.0, 0.0, 1.0])\nr = np.array([-0.25, 0.0, 1.0])\n"
                                               "alpha, beta = 3.0, 4.0"})
     with warnings.catch_warnings(record=True) as caught:
@@ -222,6 +237,33 @@ def test_no_check_file_can_be_read_from_a_submission(term):
     assert f"cannot read {root}/gradebook.db" in text
 
 
+def test_links_in_a_submission_lead_nowhere_and_its_html_does_not_run(term):
+    """The linker's links are left out of the autograded folder (so out of the feedback too); its
+    kernel finds no such files; the feedback shows no script of the submission's."""
+    root, _, log, _ = term
+    assert "Left out" not in log or "symbolic link" in log
+    for where in ("autograded", "feedback"):
+        assert not list((root / where / "linker" / NAME).glob("checks.json")), where
+        assert not list((root / where / "linker" / NAME).glob("solutions.ipynb")), where
+    text = _feedback(root, "linker")
+    assert "cannot read checks.json FileNotFoundError" in text and "cannot read solutions.ipynb FileNotFoundError" in text
+    page = (root / "feedback" / "linker" / NAME / f"{NAME}.html").read_text(encoding="utf-8")
+    assert "<script>alert(1)" not in page and "<img" not in page, "the submission's HTML is in the feedback as HTML"
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page, "the submission's display is not in the feedback"
+
+
+def test_no_process_of_a_submission_outlives_its_kernel(term):
+    """The daemon's process would write a file six seconds after it started, long before the grading
+    of the students after it ends; it ends with its kernel instead (where the kernel has namespaces)."""
+    import time
+    root, *_ = term
+    user, _, reason = grading.unprivileged_user()
+    if user is None:
+        pytest.skip(f"the kernel has no namespaces of its own here: {reason}")
+    time.sleep(7)
+    assert not (root.parent / "daemon-alive").exists(), "a process the submission started outlived its kernel"
+
+
 def test_the_kernel_runs_the_submission_alone_and_as_nobody_where_it_can(term):
     """The submission's kernel runs in a folder with nothing else in it (no notebook, no wheel), and,
     where nbgrader runs as root, as the user nobody."""
@@ -241,7 +283,8 @@ def test_the_kernel_runs_the_submission_alone_and_as_nobody_where_it_can(term):
 def test_autograde_and_feedback_warn_of_nothing_and_keep_no_wheel(term):
     root, _, log, caught = term
     assert not [str(w.message) for w in caught], [str(w.message)[:200] for w in caught]
-    assert "WARNING" not in log, [line for line in log.splitlines() if "WARNING" in line]
+    warned = [line for line in log.splitlines() if "WARNING" in line and "/linker/" not in line]   # the linker's own
+    assert not warned, warned
     assert list((root / "submitted" / "reference" / NAME).glob("*.whl")), "the submission lost its wheel"
     assert not list((root / "autograded").rglob("*.whl")) and not list((root / "feedback").rglob("*.whl"))
 
@@ -283,6 +326,38 @@ def test_answers_come_back_as_data_and_text_becomes_no_code():
                    {"unsupported": "Anything"}, {"record": "A; import os", "fields": [], "values": []}, {"eval": "1"}):
         with pytest.raises(grading.Unreadable):
             grading.decode(forged)
+
+
+def test_no_text_an_answer_gives_is_parsed_and_no_error_shows_a_value(tmp_path):
+    """A string answer handed to sympy would be parsed by ``eval`` in the grader's process: it is not;
+    and a check that fails with an error other than its assert says so without the values involved."""
+    import sympy as sp
+    from horn import symbolic as hs
+    marker = tmp_path / "ran"
+    payload = f"__import__('pathlib').Path({str(marker)!r}).touch() or 0"
+    check = "assert hs.is_zero(sp.cancel(adj)), 'adj is wrong'\nassert hs.is_zero(sp.Matrix([adj])), 'adj again'"
+    failures = grading.run_check("e", check, {"adj": payload, "sp": sp, "hs": hs})
+    assert not marker.exists() and len(failures) == 1 and "SympifyError" in failures[0], failures
+    y = sp.Symbol("y", real=True)
+    failures = grading.run_check("e", "assert hs.is_zero(x - sp.Rational(3, 7) * y), 'x is wrong'",
+                                 {"x": sp.Float(1.5) * y, "sp": sp, "hs": hs, "y": y})
+    assert len(failures) == 1 and "3/7" not in failures[0] and "y" not in failures[0].split("(")[1], failures
+    assert sp.sympify("1 + 1") == 2, "text parsing is not restored after the check"
+
+
+def test_forged_replies_are_refused_quickly():
+    import time
+    deep = {"list": []}
+    for _ in range(5000):
+        deep = {"list": [deep]}
+    start = time.perf_counter()
+    for forged in ({"set": [{"list": []}]}, {"int": "abc"}, {"complex": [1]}, {"record": "A", "fields": ["x"], "values": []},
+                   deep, {"sympy": "Float('1.5', 100000000)"}, {"sympy": "Float('1.5', precision=100000000)"},
+                   {"sympy": "Pow(Pow(Integer(10), Integer(10000)), Integer(10000))"},
+                   {"sympy": "Function('f', rational=True, p=0, q=1)()"}, {"sympy": "Add(Integer(1), Integer(1), evaluate=False)"}):
+        with pytest.raises(grading.Unreadable):
+            grading.decode(forged)
+    assert time.perf_counter() - start < 30
 
 
 def test_run_check_reports_every_failing_statement_and_skips_what_cannot_be_checked():
