@@ -376,11 +376,13 @@ def _no_text_parsing():
 
 
 def _run_setup(source):
-    """The chapter's set-up run here, in the grader's own namespace (its prints go nowhere)."""
+    """The chapter's set-up run here, in the grader's own namespace: its prints go nowhere, and numpy's
+    print options, which a set-up may set, are as they were afterwards."""
     import matplotlib
+    import numpy as np
     matplotlib.use("Agg")
     namespace = {"__name__": "__grading_setup__"}
-    with contextlib.redirect_stdout(io.StringIO()):
+    with contextlib.redirect_stdout(io.StringIO()), np.printoptions(**np.get_printoptions()):
         exec(compile(source, "<the chapter's set-up>", "exec"), namespace)
     return namespace
 

@@ -343,6 +343,8 @@ def test_no_text_an_answer_gives_is_parsed_and_no_error_shows_a_value(tmp_path):
                                  {"x": sp.Float(1.5) * y, "sp": sp, "hs": hs, "y": y})
     assert len(failures) == 1 and "3/7" not in failures[0] and "y" not in failures[0].split("(")[1], failures
     assert sp.sympify("1 + 1") == 2, "text parsing is not restored after the check"
+    failures = grading.run_check("e", "np.testing.assert_allclose(x, [3 / 7])", {"x": [0.5], "np": np})
+    assert failures == ["e: a graded check fails"], failures       # numpy's message would show 0.42857
 
 
 def test_forged_replies_are_refused_quickly():
