@@ -347,6 +347,12 @@ def test_no_text_an_answer_gives_is_parsed_and_no_error_shows_a_value(tmp_path):
     assert failures == ["e: a graded check fails"], failures       # numpy's message would show 0.42857
 
 
+def test_the_graders_run_of_a_set_up_leaves_numpys_print_options_as_they_were():
+    before = np.get_printoptions()
+    space = grading._run_setup("import numpy as np\nnp.set_printoptions(precision=4, suppress=True)\nx = 1")
+    assert space["x"] == 1 and np.get_printoptions() == before
+
+
 def test_forged_replies_are_refused_quickly():
     import time
     deep = {"list": []}
