@@ -49,7 +49,7 @@ CHAPTERS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb") if course.exer
 EXERCISES = {name: course.exercises(nbformat.read(ROOT / "book" / f"{name}.ipynb", 4)) for name in CHAPTERS}
 #: The time limit of each cell when the tests grade, half nbgrader's default of 30 s.
 TIMEOUT = 15
-#: The entropy the tests' grading mixes into the checks' seeds: the same inputs in every run, others than the book's.
+#: The entropy the tests' grading mixes into the checks' seeds, so that every run draws the same inputs, and others than the book's.
 SALT = 20261225
 
 #: One chapter's assignment at a time, each on one worker (``--dist loadgroup``), graded once.
