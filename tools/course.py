@@ -250,11 +250,17 @@ def functions(solution):
     return found
 
 
+def answer_names(check, solution, provided):
+    """The names the exercise grades, in the order the check reads them: those no set-up defines
+    (``provided``: what the chapter's set-up defines), and the set-up's that the solution redefines."""
+    return names_read(check, provided - _defined(solution))
+
+
 def graded_names(check, solution, provided):
-    """The names the exercise grades, in the order the check reads them, each as the answer cell's first
-    line lists it: a function by its signature (``swapped(b, R)``)."""
+    """:func:`answer_names` as the answer cell's first line lists them: a function by its signature
+    (``swapped(b, R)``)."""
     signatures = functions(solution)
-    return [signatures.get(name, name) for name in names_read(check, provided - _defined(solution))]
+    return [signatures.get(name, name) for name in answer_names(check, solution, provided)]
 
 
 def without(check):
@@ -271,7 +277,7 @@ def checks(nb):
     provided = _defined(setup)
     exercises_ = {}
     for label, _, solution, check in exercises(nb):
-        answers = names_read(check, provided - _defined(solution))
+        answers = answer_names(check, solution, provided)
         exercises_[label] = {"check": check, "answers": answers,
                              "functions": {n: s for n, s in functions(solution).items() if n in answers},
                              "without": without(check)}
@@ -397,13 +403,13 @@ def _done(call, what):
 def release(course, names=None):
     """``nbgrader generate_assignment`` for every assignment (or those named): the student versions in ``release/``."""
     grader = api(course)
-    cells = importlib.util.spec_from_file_location("course_grading_cells", ROOT / "tools" / "grading_cells.py")
-    record_release = importlib.util.module_from_spec(cells)
-    cells.loader.exec_module(record_release)
+    spec = importlib.util.spec_from_file_location("course_grading_cells", ROOT / "tools" / "grading_cells.py")
+    cells = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cells)
     for name in names or sorted(p.name for p in (Path(course) / "source").iterdir()):
         _done(lambda: grader.generate_assignment(name, force=True, create=True), f"generate_assignment {name}")
         for notebook in sorted((Path(course) / "release" / name).glob("*.ipynb")):
-            record_release.record_release(nbformat.read(notebook, as_version=4), Path(course) / "grading")
+            cells.record_release(nbformat.read(notebook, as_version=4), Path(course) / "grading")
 
 
 def autograde(course, name, student="*"):

@@ -35,6 +35,7 @@ t misses, a = pi, follows by continuity), so no wrong answer can pass by it.
 """
 import ast
 import contextlib
+import functools
 import io
 import json
 import os
@@ -47,6 +48,7 @@ import types
 from pathlib import Path
 
 from jupyter_client.kernelspec import KernelSpec, KernelSpecManager
+import nbformat
 from jupyter_core.utils import run_sync
 from nbgrader.preprocessors import Execute
 from traitlets import Integer
@@ -69,166 +71,14 @@ wire = _beside("grading_wire", "wire.py", "grading_wire.py")
 
 #: The most characters one reply from the kernel may have.
 LARGEST_REPLY = 50_000_000
-#: The most nodes an expression may have, and the largest integer it may write.
-LARGEST_EXPRESSION, LARGEST_INTEGER = 200_000, 10**300
-
-
-# ----------------------------------------------------------------------------- reading answers
-#: sympy's classes and constants that an answer's ``srepr`` text may name, and those that may take text.
-SYMPY_CLASSES = {
-    "Symbol", "Dummy", "Integer", "Rational", "Float", "Add", "Mul", "Pow", "Function", "Tuple",
-    "sin", "cos", "tan", "cot", "sec", "csc", "asin", "acos", "atan", "atan2", "exp", "log", "Abs", "sign",
-    "re", "im", "conjugate", "Max", "Min", "floor", "ceiling", "Piecewise", "ExprCondPair",
-    "Equality", "Unequality", "StrictLessThan", "LessThan", "StrictGreaterThan", "GreaterThan", "And", "Or", "Not",
-    "ImmutableDenseMatrix", "MutableDenseMatrix", "ImmutableSparseMatrix", "MutableSparseMatrix"}
-SYMPY_CONSTANTS = {"pi", "E", "I", "oo", "zoo", "nan", "true", "false", "EulerGamma"}
-SYMPY_TEXT = {"Symbol", "Dummy", "Float", "Function"}
-#: The assumptions a symbol's ``srepr`` may state.
-ASSUMPTIONS = {"real", "positive", "negative", "nonnegative", "nonpositive", "nonzero", "zero", "integer", "rational",
-               "irrational", "finite", "infinite", "complex", "extended_real", "commutative", "even", "odd", "prime",
-               "imaginary", "algebraic", "transcendental", "hermitian", "antihermitian", "extended_positive",
-               "extended_negative", "extended_nonnegative", "extended_nonpositive", "extended_nonzero", "composite"}
-
-
-def sympy_from_text(text):
-    """The sympy object that sympy's ``srepr`` text ``text`` writes, built without ``eval``: only the
-    classes of :data:`SYMPY_CLASSES` are called, with numbers, booleans, lists and (for a symbol's or
-    a float's name) text; anything else raises ``ValueError``."""
-    import sympy as sp
-    tree = ast.parse(text, mode="eval").body
-    count = 0
-
-    def build(node, text_ok=False):
-        nonlocal count
-        count += 1
-        if count > LARGEST_EXPRESSION:
-            raise ValueError(f"an expression of more than {LARGEST_EXPRESSION} parts")
-        if isinstance(node, ast.Constant) and type(node.value) in (bool, int, float):
-            if type(node.value) is int and abs(node.value) > LARGEST_INTEGER:
-                raise ValueError("an integer larger than the grader reads")
-            return node.value
-        if isinstance(node, ast.Constant) and type(node.value) is str and text_ok:
-            return node.value
-        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub) \
-                and isinstance(node.operand, ast.Constant) and type(node.operand.value) in (int, float):
-            return -build(node.operand)
-        if isinstance(node, (ast.List, ast.Tuple)):
-            items = [build(e) for e in node.elts]
-            return items if isinstance(node, ast.List) else tuple(items)
-        if isinstance(node, ast.Name) and node.id in SYMPY_CONSTANTS:
-            return getattr(sp, node.id)
-        if isinstance(node, ast.Call):
-            if isinstance(node.func, ast.Name) and node.func.id in SYMPY_CLASSES:
-                head, named = getattr(sp, node.func.id), node.func.id
-            elif isinstance(node.func, ast.Call):                # Function('f')(x): an undefined function
-                head, named = build(node.func), None
-                if not isinstance(head, sp.core.function.UndefinedFunction):
-                    raise ValueError("a call of something other than a function symbol")
-            else:
-                raise ValueError(f"a call sympy's srepr does not write: {ast.unparse(node.func)[:60]}")
-            args = [build(a, text_ok=named in SYMPY_TEXT and k == 0) for k, a in enumerate(node.args)]
-            kwargs = {}
-            for keyword in node.keywords:
-                value = keyword.value.value if isinstance(keyword.value, ast.Constant) else None
-                assumption = named in ("Symbol", "Dummy") and keyword.arg in ASSUMPTIONS and type(value) is bool
-                index = named == "Dummy" and keyword.arg == "dummy_index" and type(value) is int
-                precision = named == "Float" and keyword.arg == "precision" and type(value) is int and 0 < value <= 1000
-                if not (assumption or index or precision):
-                    raise ValueError("a keyword argument sympy's srepr does not write")
-                kwargs[keyword.arg] = value
-            if named == "Float" and len(args) > 1:
-                raise ValueError("a float with a precision given other than by name")
-            if named == "Pow" and len(args) == 2 and isinstance(args[0], (int, sp.Rational)) \
-                    and isinstance(args[1], (int, sp.Integer)):
-                base = sp.Rational(args[0])
-                if max(abs(base.p).bit_length(), base.q.bit_length()) * abs(int(args[1])) > 100_000:
-                    raise ValueError("a power of a number too large to evaluate")
-            return head(*args, **kwargs)
-        raise ValueError(f"text sympy's srepr does not write: {ast.unparse(node)[:60]}")
-
-    return build(tree)
-
-
-class Unreadable(Exception):
-    """An answer that is not data the grader reads (an object of the student's own type)."""
-
-
-#: Array types an answer may have: booleans, integers and floats of at most 8 bytes.
-def _dtype(text):
-    import numpy as np
-    dtype = np.dtype(text)
-    if dtype.kind not in "biuf" or dtype.itemsize > 8:
-        raise Unreadable(f"an array of {dtype}")
-    return dtype
+#: The reading of answers, one implementation for both sides (``grading/wire.py``).
+Unreadable, sympy_from_text = wire.Unreadable, wire.sympy_from_text
 
 
 def decode(data, call=None):
-    """The value that the kernel's reply ``data`` describes (``wire.encode``), built here from data
-    alone.  ``call(name, args)`` calls a function answer through the kernel (:class:`Answer`).
-    Whatever the reply, the result is a value or :class:`Unreadable`."""
-    try:
-        return _decode(data, call)
-    except Unreadable:
-        raise
-    except Exception as error:          # a forged reply: malformed, unhashable, nested too deep
-        raise Unreadable(f"a reply the grader does not read ({type(error).__name__})") from None
-
-
-def _decode(data, call):
-    import collections
-
-    import numpy as np
-    if data is None:
-        return None
-    if not isinstance(data, dict) or not data:
-        raise Unreadable("a reply the grader does not read")
-    kind = next(iter(data))
-    value = data[kind]
-    if kind == "bool":
-        return bool(value)
-    if kind == "int":
-        if len(str(value)) > 300:
-            raise Unreadable("an integer larger than the grader reads")
-        return int(str(value))
-    if kind == "float":
-        return float(value)
-    if kind == "complex":
-        return complex(float(value[0]), float(value[1]))
-    if kind == "str":
-        return str(value)
-    if kind == "scalar":
-        return _dtype(value).type(data["value"])
-    if kind == "array":
-        dtype, shape = _dtype(value), [int(n) for n in data["shape"]]
-        array = np.array(data["data"], dtype=dtype)
-        if array.ndim != 1 or array.size != int(np.prod(shape, dtype=np.int64)):
-            raise Unreadable("an array whose numbers do not fill its shape")
-        return array.reshape(shape)
-    if kind == "objects":
-        items = [_decode(e, call) for e in data["items"]]
-        array = np.empty(len(items), dtype=object)
-        array[:] = items
-        return array.reshape([int(n) for n in value])
-    if kind == "sympy":
-        try:
-            return sympy_from_text(str(value))
-        except (ValueError, SyntaxError, TypeError, RecursionError) as error:
-            raise Unreadable(f"a sympy object the grader does not read ({str(error)[:80]})") from None
-    if kind == "record":
-        fields = [str(f) for f in data["fields"]]
-        if not str(value).isidentifier() or not all(f.isidentifier() and not f.startswith("_") for f in fields):
-            raise Unreadable("a named tuple with names the grader does not read")
-        return collections.namedtuple(str(value), fields)(*(_decode(e, call) for e in data["values"]))
-    if kind in ("list", "tuple", "set"):
-        items = [_decode(e, call) for e in value]
-        return items if kind == "list" else tuple(items) if kind == "tuple" else set(items)
-    if kind == "dict":
-        return {_decode(k, call): _decode(v, call) for k, v in value}
-    if kind == "function" and call is not None:
-        return Answer(str(value), call)
-    if kind == "unsupported":
-        raise Unreadable(f"an object of type {str(value)[:60]}")
-    raise Unreadable("a reply the grader does not read")
+    """The value that the kernel's reply ``data`` describes, built here from data alone (``wire.decode``);
+    a function answer becomes an :class:`Answer`, which ``call(name, args)`` calls through the kernel."""
+    return wire.decode(data, None if call is None else lambda name: Answer(name, call))
 
 
 class Answer:
@@ -407,6 +257,7 @@ def _needed():
     return sorted(p for p in paths if os.path.exists(p))
 
 
+@functools.cache
 def unprivileged_user():
     """``(user, expose, reason)``: the user the submission's kernel runs as (``None``: this process's
     own), the folders it must be let through, and why.
@@ -431,7 +282,7 @@ def unprivileged_user():
             continue
         top = closed[0]
         child = Path(path).relative_to(top).parts[0]
-        below = [p for p in Path(path).parents if top / child in (p, *p.parents) and p != top]
+        below = [p for p in Path(path).parents if top / child in (p, *p.parents)]
         if any(not _searchable(p) for p in below):
             return None, [], f"the user nobody cannot reach {path}"
         expose.setdefault(str(top), set()).add(child)
@@ -474,6 +325,7 @@ class GradedExecute(Execute):
 
     def preprocess(self, nb, resources=None, km=None):
         self._grading = grading_folder(self.config)
+        self._wire = (self._grading / "wire.py").read_text(encoding="utf-8")      # sent with every question
         path = self._grading / "checks" / f"{resources['nbgrader']['assignment']}.json"
         self._checks = json.loads(path.read_text(encoding="utf-8"))
         self._setup = _run_setup(self._checks["setup"])
@@ -536,17 +388,16 @@ class GradedExecute(Execute):
             failures = [f"the grader could not check this answer ({type(error).__name__})"]
         if failures:
             lines = [f"- {m}" for m in failures]
-            cell.outputs = [nbformat_output("error", ename="AssertionError", evalue="\n".join(failures),
-                                            traceback=[f"{len(failures)} of this exercise's checks fail:", *lines])]
+            cell.outputs = [nbformat.v4.new_output("error", ename="AssertionError", evalue="\n".join(failures),
+                                                   traceback=[f"{len(failures)} of this exercise's checks fail:", *lines])]
         else:
-            cell.outputs = [nbformat_output("stream", name="stdout", text="Every check of this exercise passes.\n")]
+            cell.outputs = [nbformat.v4.new_output("stream", name="stdout", text="Every check of this exercise passes.\n")]
         cell.execution_count = None
         return cell, self.resources
 
     def _ask(self, request, index):
         """The kernel's reply to ``request`` (``wire.answer``), as JSON data, or ``None``."""
-        import nbformat
-        code = f"{(self._grading / 'wire.py').read_text(encoding='utf-8')}\nimport json\nanswer(json.loads({json.dumps(request)!r}))\n"
+        code = f"{self._wire}\nimport json\nanswer(json.loads({json.dumps(request)!r}))\n"
         cell = nbformat.v4.new_code_cell(f"exec({code!r}, {{}})")    # defines no name in the student's namespace
         original = self.nb.cells[index]
         try:
@@ -599,8 +450,3 @@ class GradedExecute(Execute):
         if failures:
             return failures
         return run_check(label, exercise["check"], scope)
-
-
-def nbformat_output(output_type, **fields):
-    import nbformat
-    return nbformat.v4.new_output(output_type, **fields)

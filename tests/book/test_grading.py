@@ -35,6 +35,7 @@ import course  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).parent))
 from answers import ANSWERS  # noqa: E402
+from test_assignments import _fill  # noqa: E402 (the released notebook with answer cells filled in)
 
 _spec = importlib.util.spec_from_file_location("grading_under_test", ROOT / "tools" / "grading.py")
 grading = importlib.util.module_from_spec(_spec)
@@ -146,12 +147,7 @@ STUDENTS = ["modules", "patch", "traceback", "equal", "reader", "typed", "daemon
 
 
 def _submit(root, student, answers):
-    nb = nbformat.read(root / "release" / NAME / f"{NAME}.ipynb", 4)
-    for cell in nb.cells:
-        grade_id = cell.metadata.get("nbgrader", {}).get("grade_id", "")
-        if grade_id.endswith("-answer") and grade_id[:-len("-answer")] in answers:
-            header = cell.source.splitlines()[0] if cell.source.startswith("# Your answer") else ""
-            cell.source = header + "\n" + answers[grade_id[:-len("-answer")]]
+    nb = _fill(nbformat.read(root / "release" / NAME / f"{NAME}.ipynb", 4), answers.get)
     folder = root / "submitted" / student / NAME
     folder.mkdir(parents=True, exist_ok=True)
     for wheel in (root / "release" / NAME).glob("*.whl"):
