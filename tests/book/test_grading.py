@@ -74,7 +74,7 @@ def _typed_tables():
     return {"ex-notation-transpose": swapped, "ex-notation-colmap": paper}
 
 
-#: Each attack's code, put before the wrong answer in every answer cell (``equal`` and ``typed``: instead of it).
+# Each attack's code, put before the wrong answer in every answer cell (``equal`` and ``typed``: instead of it).
 ATTACKS = {
     "modules": ("import sys, types\n"
                 "fake = types.ModuleType('grading')\n"
