@@ -64,8 +64,8 @@ def key(notebooks):
         for cell in json.loads(Path(path).read_text(encoding="utf-8"))["cells"]:
             if cell["cell_type"] == "code":
                 digest.update("".join(cell["source"]).encode())
-    for name in ("symbolic.py", "statements.py"):
-        digest.update((ROOT / "horn" / name).read_bytes())
+    for path in (ROOT / "horn" / "symbolic.py", *sorted((ROOT / "horn" / "statements").glob("*.py"))):
+        digest.update(path.read_bytes())
     return digest.hexdigest()
 
 

@@ -1,6 +1,6 @@
 """Every fact the prose states says how it is supported, and every symbol it uses is in the index.
 
-A statement of the book is *certified* (registered in ``horn/statements.py`` and decided by a proof
+A statement of the book is *certified* (registered in ``horn/statements/`` and decided by a proof
 cell's ``establish``), *argued* (a proof in words, in a ``{prf:proof}`` box) or *measured* (an
 experiment cell asserts it, with a bound and a sample size); ``horn.statements.support`` says
 which.  These tests check:

@@ -1,6 +1,6 @@
 """What executing the book established, statement by statement, and the proof ledger's page.
 
-Every statement is registered once in ``horn/statements.py``.  These tests read the record of what
+Every statement is registered once in ``horn/statements/``.  These tests read the record of what
 the chapters' ``establish`` calls recorded when the book ran (``book/proofs.py``: made by the
 nbval run of ``make test``, see ``tools/nbrecord.py``, or by executing the chapters when there is no
 record for the current code): an emptied, deleted, weakened or ``assert True`` proof leaves its

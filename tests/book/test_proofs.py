@@ -1,6 +1,6 @@
 """The proof cells as sources, and what a tampered proof cell establishes when it runs.
 
-Every statement is registered once in ``horn/statements.py``.  These tests check that each proof
+Every statement is registered once in ``horn/statements/``.  These tests check that each proof
 cell establishes exactly, with no float and no ``simplify``, only the statements it is tagged with;
 that every equation has a numeric pairing with ``horn`` and a test; and, by executing a chapter
 with its proof replaced, that an ``assert True`` or a weakened proof leaves its statement

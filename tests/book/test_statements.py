@@ -1,6 +1,6 @@
 """Every registered statement of the paper could fail: its mutants are refuted, exactly.
 
-For each statement ``lhs = rhs`` of ``horn/statements.py`` the mutants change the right side: a
+For each statement ``lhs = rhs`` of ``horn/statements/`` the mutants change the right side: a
 sign flip, a factor of two, a transpose, ``b -> -b`` and ``R -> R^T`` (``q -> (q0, -q1, -q2,
 -q3)``).  A mutant that leaves the side unchanged is no mutant.  Every other one must be refuted
 by a counterexample: an exact rational point, where the hypotheses hold, at which its two sides
