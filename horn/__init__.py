@@ -32,7 +32,7 @@ from .baseline import baseline_from_essential, baseline_outer
 from .baseline_columns import baseline_from_columns, column_crosses
 from .degenerate_configurations import (HomographyPoses, RotationOnly, critical_surface_points, eight_point_rank,
                                        eight_point_system, homography_from_rays, parallax, poses_from_homography,
-                                       rotation_only)
+                                       rotation_only, second_planar_pose)
 from .coplanarity import coplanarity_residual, essential, skew, unskew
 from .essential_matrix import Residual, det, essential_residual, is_essential
 from .how_many_solutions import Depths, count_positive, depths, in_front, is_positive, positive_solution
@@ -65,7 +65,7 @@ __all__ = [
     "horn_relative_orientation", "horn_iterate", "baseline_from_rotation", "pixel_weights",
     "icosahedral_rotations", "HornIteration", "bundle_adjust", "Adjustment",
     "eight_point_system", "eight_point_rank", "parallax", "critical_surface_points", "rotation_only", "RotationOnly",
-    "homography_from_rays", "poses_from_homography", "HomographyPoses",
+    "homography_from_rays", "poses_from_homography", "HomographyPoses", "second_planar_pose",
     "rectified_truth", "RectifiedTruth",
     "to_opencv", "from_opencv", "swap_cameras",
     "rays_from_pixels", "pixels_from_rays", "fundamental_from_essential", "essential_from_fundamental",

@@ -24,17 +24,15 @@ from . import _validate as v
 def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
     """The matrix ``b b^T = 1/2 Tr(E E^T) I - E E^T`` (eq 12, shown in eq 13).
 
-    The readable path: eq 12 in matrix form, on ``E`` scaled by a power of two.
+    The readable path: eq 12 in matrix form, on ``E`` scaled by a power of two (:ref:`baseline-scaling`).
 
     Parameters
     ----------
     E : array_like, shape (..., 3, 3)
         Essential matrix or stack of them.
-    tol : float
-        Accepted scale-free essential residual (see :func:`horn.essential_residual`).
-    check : bool
-        Set False to skip the essential test (shape, finiteness and the zero
-        matrix are always checked).
+    tol, check : float, bool
+        ``tol`` bounds the scale-free essential residuals (:func:`horn.essential_residual`); ``check=False``
+        skips that test (shape, NaN/inf and the zero matrix are always checked).
 
     Returns
     -------
@@ -44,9 +42,8 @@ def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
     Raises
     ------
     ValueError
-        For a wrong shape, NaN or inf, the zero matrix, a matrix that is not essential
-        within ``tol`` (with ``check``), or entries too large for float64 (beyond about
-        1e154 in ``E``), naming the first such member.
+        For a wrong shape, NaN or inf, the zero matrix, a matrix that is not essential within ``tol``
+        (with ``check``), or entries too large for float64 (beyond about 1e154 in ``E``), naming the member.
 
     Examples
     --------
@@ -56,6 +53,12 @@ def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
            [2., 4., 4.],
            [2., 4., 4.]])
     """
+    E, tol = v.matrices(E, finite=False), v.tolerance(tol)
+    return _baseline_outer(E, tol, check)
+
+
+def _baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
+    """:func:`baseline_outer` of a float64 (..., 3, 3) array and a checked ``tol``; it tests the values of ``E``."""
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     En = x.T.reshape(lead + (3, 3))
     EEt = ew.matmul(En, ew.transpose(En))
@@ -67,8 +70,10 @@ def baseline_outer(E, tol=v.DEFAULT_TOL, check=True):
 def baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
     """The baseline ``b`` of an essential matrix ``E = B R``, one of the two signs (eqs 12-13).
 
-    The kernel path of :func:`horn.decompose`: the row of ``b b^T`` with the largest diagonal
-    element, divided by the square root of that element.
+    The kernel path of :func:`horn.decompose`: the row of ``b b^T`` with the largest diagonal element, divided
+    by the square root of that element, on ``E`` scaled by a power of two, so that entries near 1e-300 or
+    1e300 neither under- nor overflow.  Chapter 06 says why: :ref:`baseline-scaling`.
+    :func:`horn.baseline_from_columns` is the other way (eqs 14-18).
 
     Parameters
     ----------
@@ -80,21 +85,13 @@ def baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
     Returns
     -------
     b : ndarray, shape (..., 3)
-        ``|b| = sqrt(1/2 Tr(E E^T))``, so ``b`` scales with ``E``.  Of the two
-        solutions ``+b`` and ``-b`` this returns the one whose component of
-        largest magnitude is positive (the sign rule).
+        ``|b| = sqrt(1/2 Tr(E E^T))``, so ``b`` scales with ``E``; of ``+b`` and ``-b`` the one whose
+        component of largest magnitude is positive (the sign rule).
 
     Raises
     ------
     ValueError
-        As :func:`baseline_outer`; ``b`` itself is too large for float64 only when the
-        entries of ``E`` are near 1.8e308.
-
-    Notes
-    -----
-    ``E`` is scaled by a power of two before any product is formed and ``b`` is scaled back
-    at the end, so entries near 1e-300 or 1e300 neither underflow nor overflow.
-    :func:`horn.baseline_from_columns` is the other way of eqs 14-18.
+        As :func:`baseline_outer`; ``b`` is too large for float64 only for entries of ``E`` near 1.8e308.
 
     Examples
     --------
@@ -102,6 +99,12 @@ def baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
     >>> baseline_from_essential(E).round(12)
     array([-0.3,  2. , -1. ])
     """
+    E, tol = v.matrices(E, finite=False), v.tolerance(tol)
+    return _baseline_from_essential(E, tol, check)
+
+
+def _baseline_from_essential(E, tol=v.DEFAULT_TOL, check=True):
+    """:func:`baseline_from_essential` of a float64 (..., 3, 3) array and checked ``tol``; tests the values of ``E``."""
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     b = np.stack(_kernel.baseline(_kernel.gram(x)), axis=-1).reshape(lead + (3,))
     out = v.unscaled(b, e.reshape(lead + (1,)), "b", (-1,))

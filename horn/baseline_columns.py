@@ -44,7 +44,12 @@ def column_crosses(E):
     >>> np.allclose(C, np.outer(R.T @ b, b))
     True
     """
-    crosses = _kernel.column_crosses(ew.wide_entries(v.matrices(E)))    # no product can over- or underflow
+    return _column_crosses(v.matrices(E))
+
+
+def _column_crosses(E):
+    """:func:`column_crosses` of a validated finite float64 (..., 3, 3) array."""
+    crosses = _kernel.column_crosses(ew.wide_entries(E))    # no product can over- or underflow
     m = ew.matrix([x.m for c in crosses for x in c])
     e = ew.matrix([x.e for c in crosses for x in c])
     return v.unscaled(m, e, "a column cross product", (-2, -1))
@@ -78,6 +83,12 @@ def baseline_from_columns(E, tol=v.DEFAULT_TOL, check=True):
     >>> baseline_from_columns(E).round(12)
     array([-0.3,  2. , -1. ])
     """
+    E, tol = v.matrices(E, finite=False), v.tolerance(tol)
+    return _baseline_from_columns(E, tol, check)
+
+
+def _baseline_from_columns(E, tol=v.DEFAULT_TOL, check=True):
+    """:func:`baseline_from_columns` of a float64 (..., 3, 3) array and checked ``tol``; tests the values of ``E``."""
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     En = x.T.reshape(lead + (3, 3))
     C = ew.column_crosses(En)

@@ -30,6 +30,11 @@ def skew(b):
     -----
     Defined in the paper just below eq 4 and used in eq 6.
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, or NaN or inf entries.
+
     Examples
     --------
     >>> skew([1, 2, 3])
@@ -39,7 +44,12 @@ def skew(b):
     >>> skew([1, 2, 3]) @ [4, 5, 6] == np.cross([1, 2, 3], [4, 5, 6])
     array([ True,  True,  True])
     """
-    return ew.skew(v.vectors(b, "b"))
+    return _skew(v.vectors(b, "b"))
+
+
+def _skew(b):
+    """:func:`skew` of validated finite float64 (..., 3) vectors."""
+    return ew.skew(b)
 
 
 def unskew(B, tol=v.DEFAULT_TOL):
@@ -110,46 +120,43 @@ def essential(b, R, tol=v.DEFAULT_TOL):
            [ 0.,  1.,  0.]])
     """
     b = v.vectors(b, "b")
-    R = v.rotations(R, "R", tol)
+    return _essential(b, v.rotations(R, "R", tol))
+
+
+def _essential(b, R):
+    """:func:`essential` of validated float64 (..., 3) baselines and (..., 3, 3) rotations; refuses an ``E`` too
+    large for float64."""
     bs, e = v.scaled(b, (-1,))
-    E = v.unscaled(ew.matmul(ew.skew(bs), R), e[..., None], "E", (-2, -1))
-    return E
+    return v.unscaled(ew.matmul(ew.skew(bs), R), e[..., None], "E", (-2, -1))
 
 
 def coplanarity_residual(l, r, b, R):
     """The triple product ``[l b r'] = l . (b x R r)`` for each ray pair (eqs 2-5).
 
-    It is zero exactly when the two rays and the baseline lie in one plane.
-    Its value equals ``l^T E r`` with ``E = B R``.
+    It is zero exactly when the two rays and the baseline lie in one plane, and equals ``l^T E r`` with
+    ``E = B R``.  The products are formed with an exponent of their own, so the result is bit for bit what the
+    formula gives in float64 with an unbounded exponent range, rounded at the end: :ref:`rays-that-meet`.
 
     Parameters
     ----------
-    l : array_like, shape (..., 3)
-        Left rays, in left camera coordinates.
-    r : array_like, shape (..., 3)
-        Right rays, in right camera coordinates.
+    l, r : array_like, shape (..., 3)
+        Left rays in left camera coordinates, right rays in right camera coordinates.
     b : array_like, shape (..., 3)
     R : array_like, shape (..., 3, 3)
-        All leading dimensions broadcast, so ``n`` rays ``(n, 3)`` go with one
-        pose ``(3,)``, ``(3, 3)``.
+        All leading dimensions broadcast, so ``n`` rays ``(n, 3)`` go with one pose ``(3,)``, ``(3, 3)``.
 
     Returns
     -------
     residual : ndarray, shape (...)
-        The products are formed on numbers with an exponent of their own, so the result is
-        bit for bit what the formula gives in float64 arithmetic with an unbounded exponent
-        range, rounded into float64's range at the end, whatever the scale of the inputs.
 
     Raises
     ------
     ValueError
-        If a residual is too large for float64.
+        For a wrong shape, NaN or inf, or a residual too large for float64.
 
     Examples
     --------
-    A point 5 units ahead, seen from both cameras of a rectified pair:
-
-    >>> P = np.array([0.2, 0.1, 5.0]); b = np.array([1.0, 0, 0])
+    >>> P = np.array([0.2, 0.1, 5.0]); b = np.array([1.0, 0, 0])   # a point 5 units ahead of a rectified pair
     >>> float(coplanarity_residual(P, P - b, b, np.eye(3)))
     0.0
     >>> float(coplanarity_residual(P, P - b + [0, 0.1, 0], b, np.eye(3)))  # a ray off the plane

@@ -27,16 +27,10 @@ class Residual(NamedTuple):
 def det(E):
     """The determinant of ``E`` as the triple product of its columns, ``e1 . (e2 x e3)``.
 
-    Section 2's constraint on an essential matrix is ``det E = 0``.  Every member is computed
-    by the same correctly rounded multiplications and subtractions in a fixed order, so the
-    result, exact zeros included, is the same bit for bit on every machine.
-    ``np.linalg.det`` is LAPACK's LU factorization instead, whose operations depend on the
-    machine's BLAS kernel: on a singular matrix the two give different rounding noise, and
-    whether it is exactly zero differs from one machine to the next.  The products are formed on
-    numbers with an exponent of their own (``horn._elementwise.Wide``), so the result is bit for bit
-    what the same formula gives in float64 arithmetic with an unbounded exponent range, rounded into
-    float64's range at the end: entries of any sizes (``diag(1e150, 1e-150, 1)``) lose nothing to
-    underflow or overflow on the way.
+    Section 2's constraint on an essential matrix is ``det E = 0``.  The operations are fixed, so the result,
+    exact zeros included, is the same on every machine (``np.linalg.det`` is not), and the products are formed
+    with an exponent of their own, so entries of any sizes lose nothing to under- or overflow on the way.
+    Chapter 05 says why: :ref:`essential-residuals`.
 
     Parameters
     ----------
@@ -45,11 +39,12 @@ def det(E):
     Returns
     -------
     d : ndarray, shape (...)
+        Bit for bit what the formula gives in float64 with an unbounded exponent range, rounded at the end.
 
     Raises
     ------
     ValueError
-        If a determinant is too large for float64.
+        For a wrong shape, NaN or inf, or a determinant too large for float64.
 
     Examples
     --------
@@ -57,13 +52,22 @@ def det(E):
     -3.0
     >>> float(det(essential([1, 2, 3], np.eye(3))))  # integer entries: exactly 0
     0.0
+    >>> float(det(np.diag([1e150, 1e-150, 1e-300])))  # no underflow on the way
+    1e-300
     """
-    d = _kernel.det(ew.wide_entries(v.matrices(E)))     # no product can over- or underflow
+    return _det(v.matrices(E))
+
+
+def _det(E):
+    """:func:`det` of a validated finite float64 (..., 3, 3) array."""
+    d = _kernel.det(ew.wide_entries(E))     # no product can over- or underflow
     return v.unscaled(d.m, d.e, "det E", ())
 
 
 def essential_residual(E):
     """How far ``E`` is from an essential matrix, independent of its scale.
+
+    Chapter 05 defines the residuals and proves ``rank_one >= cubic`` where ``det E = 0``: :ref:`essential-residuals`.
 
     Parameters
     ----------
@@ -73,15 +77,11 @@ def essential_residual(E):
     Returns
     -------
     Residual
-        ``det``: ``|det E| / |E|_F^3`` (the constraint stated in section 2);
-        ``rank_one``: how far eq 12's matrix ``N = 1/2 Tr(E E^T) I - E E^T`` is from the
-        outer product ``b b^T`` of the baseline that eq 13 reads off it,
-        ``|N - b b^T|_F / (sqrt(2) Tr N)``;
-        ``cubic``: ``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``.
-        All are zero exactly for the essential matrices, and unchanged when ``E`` is
-        multiplied by any non-zero number.  :func:`is_essential` and the check of
-        :func:`horn.decompose` use ``det`` and ``rank_one``; when ``det E = 0``,
-        ``rank_one`` is at least ``cubic``.
+        ``det``: ``|det E| / |E|_F^3`` (section 2); ``rank_one``: ``|N - b b^T|_F / (sqrt(2) Tr N)``, how far
+        eq 12's ``N = 1/2 Tr(E E^T) I - E E^T`` is from the outer product of the ``b`` that eq 13 reads off it;
+        ``cubic``: ``|2 E E^T E - Tr(E E^T) E|_F / |E|_F^3``.  All are zero exactly for the essential matrices
+        and unchanged when ``E`` is multiplied by any non-zero number; :func:`is_essential` and the check of
+        :func:`horn.decompose` use ``det`` and ``rank_one``.
 
     Raises
     ------
@@ -96,7 +96,12 @@ def essential_residual(E):
     >>> [round(float(x), 6) for x in essential_residual(np.diag([1.0, 0.5, 0.0]))]
     [0.0, 0.6, 0.6]
     """
-    x, s, e, lead = v.scaled_rows(v.matrices(E))
+    return _essential_residual(v.matrices(E))
+
+
+def _essential_residual(E):
+    """:func:`essential_residual` of a validated finite float64 (..., 3, 3) array; it refuses zero members."""
+    x, s, e, lead = v.scaled_rows(E)
     v.settle(v.matrix_problems(s, lead), lead, "raise")
     g = _kernel.gram(x)
     return Residual(det=_kernel.det_residual(_kernel.det(x), g).reshape(lead),
@@ -117,6 +122,11 @@ def is_essential(E, tol=v.DEFAULT_TOL):
     -------
     ok : bool or ndarray of bool, shape (...)
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, or the zero matrix.
+
     Examples
     --------
     >>> bool(is_essential(skew([0, 0, 1e-150])))
@@ -125,5 +135,10 @@ def is_essential(E, tol=v.DEFAULT_TOL):
     False
     """
     tol = v.tolerance(tol)
-    res = essential_residual(E)
+    return _is_essential(v.matrices(E), tol)
+
+
+def _is_essential(E, tol=v.DEFAULT_TOL):
+    """:func:`is_essential` of a validated finite float64 (..., 3, 3) array and a checked ``tol``; refuses zero."""
+    res = _essential_residual(E)
     return (res.det <= tol) & (res.rank_one <= tol)

@@ -12,7 +12,7 @@ import numpy as np
 
 from . import _elementwise as ew
 from . import _validate as v
-from .solutions import MaskedSolutions, four_solutions
+from .solutions import MaskedSolutions, _four_solutions
 
 
 class Depths(NamedTuple):
@@ -38,7 +38,7 @@ def _terms(l, r, b, R):
 
 
 def _in_front(l, r, b, R):
-    """The one in-front test: ``alpha > 0`` and ``beta > 0``; a pair with zero parallax is not in front."""
+    """:func:`in_front` of validated float64 ``l``, ``r``, ``b`` (..., 3), ``R`` (..., 3, 3) whose stacks broadcast."""
     _, _, _, nn, a, c = _terms(l, r, b, R)
     return (nn > 0) & (a > 0) & (c > 0)
 
@@ -46,17 +46,14 @@ def _in_front(l, r, b, R):
 def depths(l, r, b, R):
     """``alpha`` and ``beta`` of eq 1, ``alpha l = b + beta R r``, for each ray pair.
 
-    Where the rays do not meet exactly, these are the least-squares values,
-    the ones that minimize ``|alpha l - b - beta R r|``:
-    ``alpha = (b x r') . (l x r') / |l x r'|^2`` and
-    ``beta = (b x l) . (l x r') / |l x r'|^2``.
+    Where the rays do not meet, the least-squares values, which minimize ``|alpha l - b - beta R r|``:
+    ``alpha = (b x r') . (l x r') / |l x r'|^2``, ``beta = (b x l) . (l x r') / |l x r'|^2`` with ``r' = R r``
+    (chapter 04: :ref:`rays-that-meet`).
 
     Parameters
     ----------
-    l : array_like, shape (..., 3)
-        Left rays in left camera coordinates.
-    r : array_like, shape (..., 3)
-        Right rays in right camera coordinates.
+    l, r : array_like, shape (..., 3)
+        Left rays in left camera coordinates, right rays in right camera coordinates.
     b : array_like, shape (..., 3)
     R : array_like, shape (..., 3, 3)
         A rotation.  Leading dimensions broadcast: ``n`` rays ``(n, 3)`` with one pose.
@@ -69,21 +66,23 @@ def depths(l, r, b, R):
     Raises
     ------
     ValueError
-        If a ray is zero, or a pair of rays is parallel under the pose (zero parallax: a point
-        on the baseline, whose depths are not fixed), naming the first such pair.  Counting the
-        pairs in front (:func:`count_positive`) does not raise for those: it counts them as not
-        in front.
+        For a zero ray, or a pair of rays parallel under the pose (zero parallax: a point on the baseline, whose
+        depths are not fixed), naming the first; :func:`count_positive` counts those as not in front instead.
 
     Examples
     --------
     >>> P = np.array([0.5, 0.2, 4.0]); b = np.array([1.0, 0, 0])
-    >>> d = depths(P / P[2], (P - b) / P[2], b, np.eye(3))
-    >>> np.allclose(d, (4.0, 4.0))
+    >>> np.allclose(depths(P / P[2], (P - b) / P[2], b, np.eye(3)), (4.0, 4.0))
     True
     """
     l = v.vectors(l, "l", nonzero="a zero ray has no direction")
     r = v.vectors(r, "r", nonzero="a zero ray has no direction")
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    return _depths(l, r, b, R)
+
+
+def _depths(l, r, b, R):
+    """:func:`depths` of validated float64 rays, ``b`` and ``R``; raises itself for zero parallax or overflow."""
     el, er, eb, nn, a, c = _terms(l, r, b, R)
     v.require(nn == 0, "a left ray and its rotated right ray are parallel (zero parallax){at}, "
                        "so their depths are not fixed")
@@ -109,6 +108,11 @@ def in_front(l, r, b, R):
     front : bool or ndarray of bool, shape (...)
         A pair with zero parallax (a point on the baseline, or rays parallel under ``R``) counts
         as not in front.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, a zero ray, or stack shapes that do not broadcast.
 
     Examples
     --------
@@ -140,6 +144,11 @@ def is_positive(l, r, b, R):
     positive : bool or ndarray of bool, shape (...)
         A pair with zero parallax counts as not in front.
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, or a zero ray.
+
     Examples
     --------
     >>> scene = synthetic_scene(np.random.default_rng(0), 8)
@@ -150,13 +159,24 @@ def is_positive(l, r, b, R):
     """
     l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
     b, R = v.vectors(b, "b"), v.matrices(R, "R")
+    return _is_positive(l, r, b, R)
+
+
+def _is_positive(l, r, b, R):
+    """:func:`is_positive` of validated float64 ray sets (..., n, 3), ``b`` (..., 3) and ``R`` (..., 3, 3)."""
     return _in_front(l, r, b[..., None, :], R[..., None, :, :]).all(axis=-1)
 
 
-def _front_of_four(E, l, r, tol, check, invalid):
-    """The four solutions and, for each, which ray pairs it puts in front: shape (..., 4, n)."""
+def _door(E, l, r, tol):
+    """The checks of :func:`count_positive` and :func:`positive_solution`, in order: ``l``, ``r``, ``tol``, ``E``."""
     l, r = v.ray_sets(l, "l"), v.ray_sets(r, "r")
-    sol = four_solutions(E, tol, check, invalid)
+    tol = v.tolerance(tol)
+    return v.matrices(E, finite=False), l, r, tol
+
+
+def _front_of_four(E, l, r, tol, check, invalid):
+    """The four solutions and, for each, which ray pairs it puts in front: shape (..., 4, n); inputs validated."""
+    sol = _four_solutions(E, tol, check, invalid)
     with np.errstate(invalid="ignore"):            # invalid members are NaN: nothing is in front
         front = _in_front(l[..., None, :, :], r[..., None, :, :], sol.b[..., :, None, :], sol.R[..., :, None, :, :])
     return sol, front
@@ -180,42 +200,45 @@ def count_positive(E, l, r, tol=v.DEFAULT_TOL, check=True):
         *positive* solution when its count is ``n``.  A pair with zero parallax (a point on
         the baseline) counts as not in front, as in OpenCV's ``recoverPose``.
 
+    Raises
+    ------
+    ValueError
+        For bad rays, and as :func:`horn.decompose` for ``E``.
+
     Examples
     --------
     >>> scene = synthetic_scene(np.random.default_rng(1), 10)
     >>> count_positive(scene.E, scene.l, scene.r)
     array([10,  0,  0,  0])
     """
+    E, l, r, tol = _door(E, l, r, tol)
+    return _count_positive(E, l, r, tol, check)
+
+
+def _count_positive(E, l, r, tol=v.DEFAULT_TOL, check=True):
+    """:func:`count_positive` of a float64 (..., 3, 3) array, validated ray sets (..., n, 3) and a checked ``tol``."""
     return _front_of_four(E, l, r, tol, check, "raise")[1].sum(axis=-1)
 
 
 def positive_solution(E, l, r, strict=True, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
-    """The solution of ``E`` (of the four, :func:`horn.four_solutions`) that puts the points in front of both cameras.
+    """The solution of ``E``, of the four of :func:`horn.four_solutions`, that puts the points in front of both cameras.
 
     Parameters
     ----------
     E : array_like, shape (..., 3, 3)
     l, r : array_like, shape (..., n, 3)
-        Corresponding rays, left in left coordinates and right in right ones.  Leading
-        dimensions broadcast with each other and with those of ``E``; ``n`` is that of the
-        broadcast.
+        Rays, left in left coordinates, right in right ones; leading dimensions broadcast, also with ``E``'s.
     strict : bool
-        True: exactly one of the four must be positive (every ray pair in front),
-        as for exact data.  False: take the solution with the most ray pairs in
-        front, as for noisy data; that best count must be unique.
-    tol, check
-        As in :func:`horn.decompose`.
-    invalid : {"raise", "nan"}
-        As in :func:`horn.decompose`: with ``"nan"`` a member with no qualifying or with tied
-        solutions, or a bad ``E``, gives NaN and ``valid`` False instead of an error.  Bad rays
-        always raise.
+        True: exactly one of the four must put every ray pair in front, as with exact data.  False: the one
+        with the most ray pairs in front, which must be unique, as noisy data needs (:ref:`positive-solutions`).
+    tol, check, invalid
+        As in :func:`horn.decompose`: with ``invalid="nan"`` a member with no qualifying or with tied solutions,
+        or a bad ``E``, gives NaN and ``valid`` False instead of an error.  Bad rays always raise.
 
     Returns
     -------
-    b : ndarray, shape (..., 3)
-    R : ndarray, shape (..., 3, 3)
-        The pair ``(b, R)``; with ``invalid="nan"`` a :class:`horn.MaskedSolutions` ``(b, R, valid)``
-        instead.
+    b, R : ndarray
+        ``b`` (..., 3) and ``R`` (..., 3, 3); with ``invalid="nan"`` a :class:`horn.MaskedSolutions` ``(b, R, valid)``.
 
     Raises
     ------
@@ -232,6 +255,12 @@ def positive_solution(E, l, r, strict=True, tol=v.DEFAULT_TOL, check=True, inval
     if not isinstance(strict, (bool, np.bool_)):
         raise ValueError(f"strict must be True or False, got {strict!r}")
     invalid = v.option(invalid, "invalid", v.INVALID)
+    E, l, r, tol = _door(E, l, r, tol)
+    return _positive_solution(E, l, r, strict, tol, check, invalid)
+
+
+def _positive_solution(E, l, r, strict=True, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
+    """:func:`positive_solution` of a float64 (..., 3, 3) array, validated ray sets and checked options."""
     sol, front = _front_of_four(E, l, r, tol, check, invalid)
     counts = front.sum(axis=-1)
     n = front.shape[-1]

@@ -37,17 +37,45 @@ def to_opencv(b, R):
         Equal to ``b``.  OpenCV's ``points1`` are then the right rays ``r`` and
         its ``points2`` the left rays ``l``, and ``E`` is the same matrix.
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, or NaN or inf entries.
+
     Examples
     --------
     >>> R_cv, t_cv = to_opencv([1.0, 0, 0], np.eye(3))
     >>> t_cv
     array([1., 0., 0.])
     """
-    return v.matrices(R, "R").copy(), v.vectors(b, "b").copy()
+    R = v.matrices(R, "R")
+    return _to_opencv(v.vectors(b, "b"), R)
+
+
+def _to_opencv(b, R):
+    """:func:`to_opencv` of validated float64 ``b`` (..., 3) and ``R`` (..., 3, 3)."""
+    return R.copy(), b.copy()
 
 
 def from_opencv(R_cv, t_cv):
     """The paper's ``(b, R)`` for OpenCV's ``(R, t)``, the inverse of :func:`to_opencv`.
+
+    Parameters
+    ----------
+    R_cv : array_like, shape (..., 3, 3)
+    t_cv : array_like, shape (..., 3)
+
+    Returns
+    -------
+    b : ndarray, shape (..., 3)
+        Equal to ``t_cv``.
+    R : ndarray, shape (..., 3, 3)
+        Equal to ``R_cv``.
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, or NaN or inf entries.
 
     Examples
     --------
@@ -55,14 +83,35 @@ def from_opencv(R_cv, t_cv):
     >>> b
     array([0., 0., 1.])
     """
-    return v.vectors(t_cv, "t_cv").copy(), v.matrices(R_cv, "R_cv").copy()
+    t_cv = v.vectors(t_cv, "t_cv")
+    return _from_opencv(v.matrices(R_cv, "R_cv"), t_cv)
+
+
+def _from_opencv(R_cv, t_cv):
+    """:func:`from_opencv` of validated float64 ``R_cv`` (..., 3, 3) and ``t_cv`` (..., 3)."""
+    return t_cv.copy(), R_cv.copy()
 
 
 def swap_cameras(b, R):
     """The pose with the roles of the two cameras exchanged: ``(-R^T b, R^T)``.
 
-    If ``(b, R)`` has essential matrix ``E``, the swapped pose has ``E^T``.
-    Use it when OpenCV's first camera is the paper's *left* camera.
+    If ``(b, R)`` has essential matrix ``E``, the swapped pose has ``E^T``.  Use it when OpenCV's first camera
+    is the paper's *left* camera.
+
+    Parameters
+    ----------
+    b : array_like, shape (..., 3)
+    R : array_like, shape (..., 3, 3)
+
+    Returns
+    -------
+    b2 : ndarray, shape (..., 3)
+    R2 : ndarray, shape (..., 3, 3)
+
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf entries, or a ``-R^T b`` too large for float64.
 
     Examples
     --------
@@ -72,7 +121,12 @@ def swap_cameras(b, R):
     True
     """
     b = v.vectors(b, "b")
-    Rt = ew.transpose(v.matrices(R, "R"))
+    return _swap_cameras(b, v.matrices(R, "R"))
+
+
+def _swap_cameras(b, R):
+    """:func:`swap_cameras` of validated float64 ``b`` (..., 3) and ``R`` (..., 3, 3); raises itself for overflow."""
+    Rt = ew.transpose(R)
     with np.errstate(over="ignore"):
         b2 = -ew.matvec(Rt, b)
     v.require(~np.isfinite(b2).all(axis=-1), "-R^T b is too large for float64{at}")

@@ -22,7 +22,7 @@ import numpy as np
 from . import _elementwise as ew
 from . import _kernel
 from . import _validate as v
-from .baseline_columns import column_crosses
+from .baseline_columns import _column_crosses
 
 
 def cofactors(E):
@@ -56,7 +56,12 @@ def cofactors(E):
            [  4., -11.,   6.],
            [ -3.,   6.,  -3.]])
     """
-    return ew.transpose(column_crosses(E))
+    return _cofactors(v.matrices(E))
+
+
+def _cofactors(E):
+    """:func:`cofactors` of a validated finite float64 (..., 3, 3) array."""
+    return ew.transpose(_column_crosses(E))
 
 
 def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
@@ -91,8 +96,15 @@ def rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
     >>> np.allclose(rotation_from_essential(E, [0, 0, -2.0]), flip([0, 0, 1]) @ R)  # eq 29
     True
     """
-    x, _, e, lead, _ = v.essential_rows(E, tol, check)
+    E, tol = v.matrices(E, finite=False), v.tolerance(tol)
+    v.essential_rows(E, tol, check)       # every test of E, the essential one included, before those of b
     b = v.vectors(b, "b", nonzero="a zero baseline fixes no rotation")
+    return _rotation_from_essential(E, b, tol, check)
+
+
+def _rotation_from_essential(E, b, tol=v.DEFAULT_TOL, check=True):
+    """:func:`rotation_from_essential` of an ``E`` that passed the door's tests and a validated ``b``; tests ``b``."""
+    x, _, e, lead = v.scaled_rows(E)
     bs, k = v.scaled(b, (-1,))            # b = bs 2^kb; at the scale of E (entries in [1/2, 1)) it is bs 2^k
     k = k - e.reshape(lead + (1,))
     En = x.T.reshape(lead + (3, 3))

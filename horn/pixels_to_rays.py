@@ -42,7 +42,11 @@ def rays_from_pixels(p, K):
            [1. , 0.5, 1. ]])
     """
     p = v.real_array(p, "p", (2,))
-    K = v.calibrations(K)
+    return _rays_from_pixels(p, v.calibrations(K))
+
+
+def _rays_from_pixels(p, K):
+    """:func:`rays_from_pixels` of validated finite float64 pixels (..., 2) and camera matrices (..., 3, 3)."""
     with np.errstate(over="ignore", invalid="ignore"):
         y = (p[..., 1] - K[..., 1, 2]) / K[..., 1, 1]
         x = (p[..., 0] - K[..., 0, 2] - K[..., 0, 1] * y) / K[..., 0, 0]
@@ -80,6 +84,11 @@ def pixels_from_rays(rays, K):
     rays = v.vectors(rays, "rays")
     K = v.calibrations(K)
     v.require(~(rays[..., 2] > 0), "a ray has z <= 0{at}: it points away from the image and meets no pixel")
+    return _pixels_from_rays(rays, K)
+
+
+def _pixels_from_rays(rays, K):
+    """:func:`pixels_from_rays` of validated float64 rays (..., 3) with ``z > 0`` and camera matrices (..., 3, 3)."""
     with np.errstate(over="ignore", invalid="ignore"):
         x, y = rays[..., 0] / rays[..., 2], rays[..., 1] / rays[..., 2]
         p = np.stack(np.broadcast_arrays(K[..., 0, 0] * x + K[..., 0, 1] * y + K[..., 0, 2],
@@ -97,9 +106,9 @@ def _inverse(K):
                           zero, zero, one))
 
 
-def _sandwich(A, M, B, given, name):
-    """``A M B`` for stacks of 3x3 matrices, ``M`` scaled by a power of two first; raises where float64 cannot hold it."""
-    M, e = v.scaled(v.matrices(M, given), (-2, -1))
+def _sandwich(A, M, B, name):
+    """``A M B`` for stacks of 3x3 matrices, ``M`` scaled by a power of two first; raises if float64 cannot hold it."""
+    M, e = v.scaled(M, (-2, -1))
     with np.errstate(over="ignore", under="ignore", invalid="ignore"):
         out = ew.matmul(ew.matmul(A, M), B)
     out = v.unscaled(out, 0, name, (-2, -1))
@@ -109,9 +118,8 @@ def _sandwich(A, M, B, given, name):
 def fundamental_from_essential(E, K_l, K_r=None):
     """The fundamental matrix ``F = K_l^-T E K_r^-1``, with ``p_l^T F p_r = 0`` for pixels.
 
-    In the paper's convention ``l^T E r = 0`` with ``l = K_l^-1 p_l`` and ``r = K_r^-1 p_r``
-    (homogeneous pixels ``p = (u, v, 1)``), so ``p_l^T (K_l^-T E K_r^-1) p_r = 0``.  OpenCV's
-    ``findFundamentalMat(p_r, p_l)`` estimates the same matrix: its camera 1 is the right one.
+    ``l^T E r = 0`` (eq 5) with ``l = K_l^-1 p_l`` and ``r = K_r^-1 p_r`` for homogeneous pixels ``p = (u, v, 1)``.
+    OpenCV's ``findFundamentalMat(p_r, p_l)`` estimates the same matrix.  Chapter 02: :ref:`pixels-fundamental`.
 
     Parameters
     ----------
@@ -141,7 +149,12 @@ def fundamental_from_essential(E, K_l, K_r=None):
     """
     K_l = v.calibrations(K_l, "K_l")
     K_r = K_l if K_r is None else v.calibrations(K_r, "K_r")
-    return _sandwich(ew.transpose(_inverse(K_l)), E, _inverse(K_r), "E", "F")
+    return _fundamental_from_essential(v.matrices(E, "E"), K_l, K_r)
+
+
+def _fundamental_from_essential(E, K_l, K_r):
+    """:func:`fundamental_from_essential` of validated finite float64 ``E`` and camera matrices ``K_l``, ``K_r``."""
+    return _sandwich(ew.transpose(_inverse(K_l)), E, _inverse(K_r), "F")
 
 
 def essential_from_fundamental(F, K_l, K_r=None):
@@ -174,4 +187,9 @@ def essential_from_fundamental(F, K_l, K_r=None):
     """
     K_l = v.calibrations(K_l, "K_l")
     K_r = K_l if K_r is None else v.calibrations(K_r, "K_r")
-    return _sandwich(ew.transpose(K_l), F, K_r, "F", "E")
+    return _essential_from_fundamental(v.matrices(F, "F"), K_l, K_r)
+
+
+def _essential_from_fundamental(F, K_l, K_r):
+    """:func:`essential_from_fundamental` of validated finite float64 ``F`` and camera matrices ``K_l``, ``K_r``."""
+    return _sandwich(ew.transpose(K_l), F, K_r, "E")

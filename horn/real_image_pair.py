@@ -26,55 +26,38 @@ class RectifiedTruth(NamedTuple):
 
 
 def rectified_truth(p_l, disparity, f, baseline=1.0, doffs=0.0, invalid="raise"):
-    """The right pixel and the depth of the point seen at each left pixel of a rectified pair.
-
-    The disparity ``d`` is read at the pixel nearest ``p_l`` (column ``floor(u + 1/2)``, row
-    ``floor(v + 1/2)``: pixel centres at integer coordinates, as OpenCV's keypoints have them).  With
-    the true pose of a rectified pair, ``R = I`` and ``b = (|b|, 0, 0)``, eq 1 ``alpha l = b + beta R r``
-    for ``l = K_l^-1 (u, v, 1)`` and ``r = K_r^-1 (u - d, v, 1)`` gives ``alpha = beta = f |b| / (d + doffs)``,
-    and ``alpha`` is the depth ``z`` since ``l`` has ``z = 1``.  That needs both camera matrices to share
-    ``f`` (in x and y), the row ``c_y`` and zero skew, the right one's ``c_x`` being the left one's plus
-    ``doffs``.
+    """The right pixel ``(u - d, v)`` and the depth ``f |b| / (d + doffs)`` of each left pixel of a rectified pair.
 
     Parameters
     ----------
     p_l : array_like, shape (..., n, 2)
         Left pixels ``(u, v)``: column, then row.
     disparity : array_like
-        The left image's disparity map, ``d = u_l - u_r``, of shape ``(h, w)``: h rows and w columns;
-        NaN or inf (or ``d + doffs <= 0``) where it has no ground truth.
-    f : float
-        The focal length in pixels, > 0.
-    baseline : float
-        The baseline's length ``|b|``, > 0; the depths are in its unit.
-    doffs : float
-        ``c_x`` of the right camera less that of the left, in pixels.
+        The left image's map ``d = u_l - u_r`` of shape ``(h, w)``, read at the nearest pixel
+        ``(floor(u + 1/2), floor(v + 1/2))``; NaN, inf or ``d + doffs <= 0`` where it has no ground truth.
+    f, baseline, doffs : float
+        The focal length of both cameras (px, > 0), which share ``c_y`` and zero skew (:ref:`real-pair-truth`);
+        ``|b|`` (> 0, default 1), the unit of the depths; the right ``c_x`` less the left one (px, default 0).
     invalid : {"raise", "nan"}
-        What to do with a pixel where the map has no ground truth: raise, naming it, or give NaN
-        there and False in ``valid``.
+        At a pixel with no ground truth: raise, naming it, or give NaN there and False in ``valid``.
 
     Returns
     -------
     RectifiedTruth
-        ``p_r``, ``depth`` and ``valid``.
 
     Raises
     ------
     ValueError
-        If a pixel lies outside the map (always), or, with ``invalid="raise"``, if the map has no
-        ground truth at a pixel, naming the first; for bad arguments.
+        For a pixel outside the map (always), one with no ground truth (``invalid="raise"``), or a bad argument.
 
     Examples
     --------
-    A plane at depth 4 seen by a pair with ``f = 100``, ``|b| = 2`` and ``doffs = 10``: its disparity is
-    ``f |b| / z - doffs = 40`` everywhere but in one pixel, which has no ground truth.
-
-    >>> disparity = np.full((3, 4), 40.0); disparity[2, 3] = np.inf
+    >>> disparity = np.full((3, 4), 40.0); disparity[2, 3] = np.inf   # a plane at z = 4: f |b| / z - doffs = 40
     >>> truth = rectified_truth([[1.2, 0.9], [3.4, 2.2]], disparity, 100.0, 2.0, 10.0, invalid="nan")
     >>> truth.p_r[0].tolist(), float(truth.depth[0]), truth.valid.tolist()
     ([-38.8, 0.9], 4.0, [True, False])
     """
-    v.option(invalid, "invalid", v.INVALID)
+    invalid = v.option(invalid, "invalid", v.INVALID)
     p_l = v.real_array(p_l, "p_l", (2,))
     if p_l.ndim < 2:
         raise ValueError(f"p_l must have shape (..., n, 2) with n >= 1 pixels, got {p_l.shape}")
@@ -84,11 +67,16 @@ def rectified_truth(p_l, disparity, f, baseline=1.0, doffs=0.0, invalid="raise")
     f = v.real_number(f, "f", 0.0, low_open=True)
     baseline = v.real_number(baseline, "baseline", 0.0, low_open=True)
     doffs = v.real_number(doffs, "doffs")
+    return _rectified_truth(p_l, d_map, f, baseline, doffs, invalid)
+
+
+def _rectified_truth(p_l, disparity, f, baseline=1.0, doffs=0.0, invalid="raise"):
+    """:func:`rectified_truth` of validated float64 pixels (..., n, 2), an (h, w) map and checked numbers."""
     column, row = np.floor(p_l[..., 0] + 0.5), np.floor(p_l[..., 1] + 0.5)
-    height, width = d_map.shape
+    height, width = disparity.shape
     v.require((column < 0) | (column >= width) | (row < 0) | (row >= height),
               f"a pixel of p_l lies outside the disparity map of {height} rows and {width} columns{{at}}")
-    d = d_map[row.astype(np.intp), column.astype(np.intp)]
+    d = disparity[row.astype(np.intp), column.astype(np.intp)]
     with np.errstate(all="ignore"):
         depth = f * baseline / (d + doffs)
     no_truth = ~np.isfinite(d) | ~(d + doffs > 0) | ~np.isfinite(depth)

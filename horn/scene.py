@@ -6,8 +6,8 @@ import numpy as np
 
 from . import _elementwise as ew
 from . import _validate as v
-from .coplanarity import essential
-from .solutions import rodrigues
+from .coplanarity import _essential
+from .solutions import _rodrigues
 
 
 def rotation_from_quaternion(q):
@@ -33,6 +33,11 @@ def rotation_from_quaternion(q):
     """
     q = v.real_array(q, "q", (4,))
     v.require(~(q != 0).any(axis=-1), "q is zero{at}: a zero quaternion is no rotation")
+    return _rotation_from_quaternion(q)
+
+
+def _rotation_from_quaternion(q):
+    """:func:`rotation_from_quaternion` of finite float64 (..., 4) quaternions, none zero."""
     q, _ = v.scaled(q, (-1,))
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     M = ew.matrix([w*w + x*x - y*y - z*z, 2*(x*y - w*z), 2*(x*z + w*y),
@@ -62,8 +67,12 @@ def random_rotation(rng=None, size=None):
     ((5, 3, 3), True)
     """
     rng = np.random.default_rng(rng)
-    q = rng.standard_normal(v.stack_shape(size) + (4,))
-    return rotation_from_quaternion(q)
+    return _random_rotation(rng, v.stack_shape(size))
+
+
+def _random_rotation(rng, size):
+    """:func:`random_rotation` with a ``numpy.random.Generator`` and the stack shape as a tuple."""
+    return _rotation_from_quaternion(rng.standard_normal(size + (4,)))
 
 
 class Pose(NamedTuple):
@@ -95,9 +104,14 @@ def random_essential(rng=None, size=None):
     ((2, 3, 3, 3), (2, 3, 3))
     """
     rng = np.random.default_rng(rng)
-    R = random_rotation(rng, size)
-    b = rng.standard_normal(v.stack_shape(size) + (3,))
-    return Pose(essential(b, R), b, R)
+    return _random_essential(rng, v.stack_shape(size))
+
+
+def _random_essential(rng, size):
+    """:func:`random_essential` with a ``numpy.random.Generator`` and the stack shape as a tuple."""
+    R = _random_rotation(rng, size)
+    b = rng.standard_normal(size + (3,))
+    return Pose(_essential(b, R), b, R)
 
 
 class Scene(NamedTuple):
@@ -120,35 +134,20 @@ class Scene(NamedTuple):
 def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, plane=None, relief=0.0):
     """``n`` random points in front of two cameras, and the rays to them.
 
-    The left camera sits at the origin looking along +z; the right one sits at
-    ``b`` with orientation ``R`` (right coordinates to left).  Points are drawn
-    in the left camera's view (depth in ``depth``, ``|x|, |y| <= fov * z / 2``)
-    and kept if they are at least 0.1 in front of the right camera too.  Each
-    ray is scaled to unit z, so ``alpha`` and ``beta`` of eq 1 are the depths.
-    With a ``plane``, each drawn point is first moved along its left ray onto it
-    (a point whose ray meets it behind the camera is dropped), and then, with a
-    ``relief``, along the same ray by a random factor between ``1 - relief`` and
-    ``1 + relief``: a scene from flat to deep.
+    The left camera is at the origin looking along +z, the right one at ``b`` turned by ``R``.  Points drawn in the
+    left view (depths in ``depth``, ``|x|, |y| <= fov z / 2``) move along their left rays onto a ``plane``, then by a
+    random factor in ``[1 - relief, 1 + relief]``, and are kept if 0.1 or more in front of the right camera.
 
     Parameters
     ----------
-    rng : numpy.random.Generator or int or None
-    n : int
-    b : array_like, shape (3,), optional
-        Default: a random direction of length 1.
-    R : array_like, shape (3, 3), optional
-        Default: a random rotation of at most 0.5 rad.
-    depth : (float, float)
-        Range of the points' depths in the left camera, ``0 < near <= far``.
-    fov : float
-        Positive width of the field of view at unit depth.
-    plane : array_like, shape (4,), optional
-        ``(n1, n2, n3, d)``: the plane ``n . P = d`` in left coordinates, with ``n != 0``; both
-        centres must lie off it and on the same side of it (the side from which its points are
-        seen).  With a plane, ``depth`` plays no part: the rays' directions are spread over the
-        field of view as without one, and their depths are those of the plane.
-    relief : float
-        From 0 (on the plane) to 0.99; only with a plane.
+    rng, n : numpy.random.Generator or int or None, int
+    b, R : array_like, optional
+        Shapes (3,) and (3, 3); default a random unit vector, a random rotation of at most 0.5 rad (right to left).
+    depth, fov : (float, float), float
+        Depths ``0 < near <= far`` (unused with a plane); the width of the view at unit depth, ``> 0``.
+    plane, relief : array_like or None, float
+        ``(n1, n2, n3, d)``, the plane ``n . P = d`` (left coordinates), ``n, d != 0``, both centres strictly on one
+        side (a ray that meets it behind is dropped); the relief, 0 (flat) to 0.99, only with a plane.
 
     Returns
     -------
@@ -157,16 +156,12 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, 
     Raises
     ------
     ValueError
-        For a bad argument (``n`` not a positive integer, a depth range not in front of the
-        camera, ``R`` not a rotation), or if the right camera sees too few of the drawn points.
+        For a bad argument, or if in 100 draws the right camera sees fewer than ``n`` of the points.
 
     Examples
     --------
-    >>> s = synthetic_scene(0, n=6)
-    >>> s.l.shape, bool(np.allclose(s.l[:, 2], 1))
-    ((6, 3), True)
-    >>> bool(np.abs(coplanarity_residual(s.l, s.r, s.b, s.R)).max() < 1e-12)
-    True
+    >>> (synthetic_scene(0, n=6, plane=[0.0, 0.2, 1.0, 4.0]).points @ [0.0, 0.2, 1.0]).round(12)  # 0.2 y + z = 4
+    array([4., 4., 4., 4., 4., 4.])
     """
     n = v.integer(n, "n", 1)
     near, far = v.interval(depth, "depth")
@@ -183,14 +178,22 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, 
     if b is None:
         b = v.unit(rng.standard_normal(3))
     if R is None:
-        R = rodrigues(rng.standard_normal(3), rng.uniform(0.0, 0.5))
+        R = _rodrigues(rng.standard_normal(3), np.asarray(rng.uniform(0.0, 0.5)))
     b = v.vectors(b, "b")
     R = v.rotations(R, "R")
     if b.shape != (3,) or R.shape != (3, 3):
         raise ValueError("synthetic_scene makes one scene: b must have shape (3,) and R shape (3, 3)")
-    if plane is not None and not (plane[3] - plane[:3] @ b) * plane[3] > 0:
+    if plane is not None and not (plane[3] - ew.dot(plane[:3], b)) * plane[3] > 0:
         raise ValueError("the right camera's centre b lies on the plane, or on the other side of it from the left "
                          "camera's: both must see the plane from the same side")
+    return _synthetic_scene(rng, n, b, R, (near, far), fov, plane, relief)
+
+
+def _synthetic_scene(rng, n, b, R, depth, fov, plane, relief):
+    """:func:`synthetic_scene` of checked arguments: a ``numpy.random.Generator``, ``b`` (3,) and the rotation ``R``
+    (3, 3) as float64 arrays, ``depth`` a pair ``(near, far)``, ``plane`` None or a float64 (4,) array whose plane
+    both centres see from the same side; refuses a view the right camera sees too little of."""
+    near, far = depth
     kept = []
     total = 0
     for _ in range(100):
@@ -199,7 +202,7 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, 
         P = np.column_stack([xy, z])
         good = np.ones(len(P), dtype=bool)
         if plane is not None:
-            depth_on = plane[3] / (P @ plane[:3])                  # along each left ray, to the plane
+            depth_on = plane[3] / ew.dot(P, plane[:3])             # along each left ray, to the plane
             good = depth_on > 0
             P = P * (np.where(good, depth_on, 1.0) * (1.0 + relief * rng.uniform(-1.0, 1.0, len(P))))[:, None]
         Pr = ew.matvec(ew.transpose(R), P - b)
@@ -217,7 +220,7 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, 
                          + (", and a plane that the left camera's view meets in front" if plane is not None else ""))
     P = np.concatenate(kept)[:n]
     Pr = ew.matvec(ew.transpose(R), P - b)
-    return Scene(P, P / P[:, 2:], Pr / Pr[:, 2:], b, R, essential(b, R))
+    return Scene(P, P / P[:, 2:], Pr / Pr[:, 2:], b, R, _essential(b, R))
 
 
 def rotation_error(R, R_true):
@@ -248,6 +251,11 @@ def rotation_error(R, R_true):
     """
     R, R_true = v.rotations(R, "R"), v.rotations(R_true, "R_true")
     v.stacks(("R", R.shape[:-2]), ("R_true", R_true.shape[:-2]))
+    return _rotation_error(R, R_true)
+
+
+def _rotation_error(R, R_true):
+    """:func:`rotation_error` of float64 rotations (..., 3, 3) whose stack shapes broadcast."""
     Q = ew.matmul(R, ew.transpose(R_true))
     q = ew.vector((Q[..., 2, 1] - Q[..., 1, 2], Q[..., 0, 2] - Q[..., 2, 0], Q[..., 1, 0] - Q[..., 0, 1]))
     return np.arctan2(v.length(q), ew.trace(Q) - 1.0)
@@ -278,7 +286,13 @@ def baseline_error(b, b_true):
     >>> float(baseline_error([1.0, 0, 0], [-3.0, 0, 0])) == np.pi
     True
     """
-    u = v.unit(v.vectors(b, "b", nonzero="a zero baseline has no direction"))
-    w = v.unit(v.vectors(b_true, "b_true", nonzero="a zero baseline has no direction"))
-    v.stacks(("b", u.shape[:-1]), ("b_true", w.shape[:-1]))
+    b = v.vectors(b, "b", nonzero="a zero baseline has no direction")
+    b_true = v.vectors(b_true, "b_true", nonzero="a zero baseline has no direction")
+    v.stacks(("b", b.shape[:-1]), ("b_true", b_true.shape[:-1]))
+    return _baseline_error(b, b_true)
+
+
+def _baseline_error(b, b_true):
+    """:func:`baseline_error` of finite non-zero float64 vectors (..., 3) whose stack shapes broadcast."""
+    u, w = v.unit(b), v.unit(b_true)
     return np.arctan2(v.length(ew.cross(u, w)), ew.dot(u, w))

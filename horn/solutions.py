@@ -48,51 +48,39 @@ def decompose(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
     Parameters
     ----------
     E : array_like, shape (..., 3, 3)
-        Essential matrix or stack of them.  Lists and integer arrays are
-        accepted; every member is treated on its own.
-    tol : float
-        Accepted scale-free residuals of ``E`` as an essential matrix (the ``det`` and
-        ``rank_one`` residuals of :func:`horn.essential_residual`).
-    check : bool
-        Set False to skip that test; shape, NaN/inf and the zero matrix are
-        always checked.
+        One matrix or a stack, each member on its own; lists and integer arrays are accepted.
+    tol, check : float, bool
+        ``tol`` bounds ``det`` and ``rank_one`` of :func:`horn.essential_residual`; ``check=False`` skips that test.
     invalid : {"raise", "nan"}
-        ``"raise"``: a bad member makes the whole call raise, naming it.  ``"nan"``: return
-        results for every member with a validity mask, NaN where invalid, as batched
-        RANSAC hypotheses need; the valid members are bit for bit what the raising call
-        gives on them.
+        ``"raise"``: a bad member makes the call raise, naming it.  ``"nan"``: a result for every member and a
+        mask ``valid``, NaN where invalid, the rest bit for bit the raising call's (:ref:`solutions-batches`).
 
     Returns
     -------
     Solutions or MaskedSolutions
-        ``b`` of shape (..., 2, 3) and ``R`` of shape (..., 2, 3, 3).
-        Solution 0 is ``(b, R_+)`` with ``b`` the baseline of :func:`horn.baseline_from_essential`
-        (its component of largest magnitude positive); solution 1 is
-        ``(-b, R_-)`` with ``R_- = F R_+`` (eq 29).  With ``invalid="nan"`` also ``valid``.
+        ``b`` (..., 2, 3), ``R`` (..., 2, 3, 3): solution 0 is ``(b, R_+)``, ``b`` with the sign rule of
+        :func:`horn.baseline_from_essential`; solution 1 is ``(-b, R_-)`` with ``R_- = F R_+`` (eq 29).
 
     Raises
     ------
     ValueError
-        Wrong shape, NaN or inf, the zero matrix, (with ``check``) a matrix that is not
-        essential within ``tol``, or a baseline too large for float64; with
-        ``invalid="nan"`` only for a wrong shape or a bad argument.
+        Wrong shape, NaN or inf, the zero matrix, not essential within ``tol`` (only with ``check``), or a
+        baseline beyond float64; with ``invalid="nan"`` only for a wrong shape or a bad argument.
 
     Examples
     --------
     >>> b = np.array([0.5, -1.0, 0.2]); R = rodrigues([0.3, 1, -0.2], 0.8)
-    >>> sol = decompose(essential(b, R))
-    >>> sol.b.shape, sol.R.shape
-    ((2, 3), (2, 3, 3))
-    >>> np.allclose(sol.b[1], b) and np.allclose(sol.R[1], R)
-    True
-    >>> np.allclose(sol.R[0], flip(b) @ R)
-    True
-    >>> decompose([essential(b, R), np.eye(3)], invalid="nan").valid
-    array([ True, False])
+    >>> sol = decompose([essential(b, R), np.eye(3)], invalid="nan")
+    >>> sol.valid, np.allclose(sol.b[0, 1], b), np.allclose(sol.R[0, 1], R), np.allclose(sol.R[0, 0], flip(b) @ R)
+    (array([ True, False]), True, True, True)
     """
     invalid = invalid if invalid == "raise" else v.option(invalid, "invalid", v.INVALID)
     tol = v.tolerance(tol)
-    E = v.matrices(E, finite=False)
+    return _decompose(v.matrices(E, finite=False), tol, check, invalid)
+
+
+def _decompose(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
+    """:func:`decompose` of a float64 (..., 3, 3) array, checked ``tol`` and ``invalid``; it finds the bad members."""
     if E.ndim == 2 and invalid == "raise":
         return _decompose_one(E, tol, check)
     lead = E.shape[:-2]
@@ -178,6 +166,11 @@ def four_solutions(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
         The first two are :func:`decompose` of ``E``; the last two decompose
         ``-E``.
 
+    Raises
+    ------
+    ValueError
+        As :func:`decompose`.
+
     Examples
     --------
     >>> E = essential([1.0, 0, 0], rodrigues([0, 1, 0], 0.2))
@@ -187,7 +180,14 @@ def four_solutions(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
     >>> [bool(np.allclose(essential(b, R), -E)) for b, R in zip(*sol)]
     [False, False, True, True]
     """
-    sol = decompose(E, tol, check, invalid)
+    invalid = invalid if invalid == "raise" else v.option(invalid, "invalid", v.INVALID)
+    tol = v.tolerance(tol)
+    return _four_solutions(v.matrices(E, finite=False), tol, check, invalid)
+
+
+def _four_solutions(E, tol=v.DEFAULT_TOL, check=True, invalid="raise"):
+    """:func:`four_solutions` of a float64 (..., 3, 3) array, checked ``tol`` and ``invalid``; finds bad members."""
+    sol = _decompose(E, tol, check, invalid)
     four = np.concatenate([sol.b, -sol.b], axis=-2), np.concatenate([sol.R, sol.R], axis=-3)
     return Solutions(*four) if invalid == "raise" else MaskedSolutions(*four, sol.valid)
 
@@ -205,6 +205,11 @@ def flip(b):
     F : ndarray, shape (..., 3, 3)
         Symmetric, orthonormal, ``det F = +1``, ``F b = b``, ``F F = I``.
 
+    Raises
+    ------
+    ValueError
+        For a wrong shape, NaN or inf, or a zero ``b``.
+
     Examples
     --------
     >>> flip([0, 0, 5])
@@ -212,7 +217,11 @@ def flip(b):
            [ 0., -1.,  0.],
            [ 0.,  0.,  1.]])
     """
-    b = v.vectors(b, "b", nonzero="a zero vector has no direction")
+    return _flip(v.vectors(b, "b", nonzero="a zero vector has no direction"))
+
+
+def _flip(b):
+    """:func:`flip` of validated finite non-zero float64 (..., 3) vectors."""
     bn, _ = v.scaled(b, (-1,))
     return 2.0 * ew.outer(bn, bn) / ew.dot(bn, bn)[..., None, None] - np.eye(3)
 
@@ -242,8 +251,11 @@ def rodrigues(axis, angle):
            [ 1.,  0.,  0.],
            [ 0.,  0.,  1.]])
     """
-    axis = v.vectors(axis, "axis", nonzero="a zero vector has no direction")
-    t = v.real_array(angle, "angle")
+    return _rodrigues(v.vectors(axis, "axis", nonzero="a zero vector has no direction"), v.real_array(angle, "angle"))
+
+
+def _rodrigues(axis, t):
+    """:func:`rodrigues` of validated finite non-zero float64 (..., 3) axes and finite float64 angles."""
     w = v.unit(axis)
     c = np.cos(t)[..., None, None]
     s = np.sin(t)[..., None, None]

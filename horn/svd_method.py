@@ -33,6 +33,11 @@ def svd_decompose(E, tol=v.DEFAULT_TOL, check=True):
         solution 1 is ``(-b, R_-)``.  ``|b|`` is the mean of the two non-zero
         singular values.
 
+    Raises
+    ------
+    ValueError
+        As :func:`horn.decompose`.
+
     Examples
     --------
     >>> E = essential([1.0, 2.0, -0.5], rodrigues([1, 0, 1], 1.0))
@@ -40,6 +45,12 @@ def svd_decompose(E, tol=v.DEFAULT_TOL, check=True):
     >>> np.allclose(s.b, h.b) and np.allclose(s.R, h.R)
     True
     """
+    E, tol = v.matrices(E, finite=False), v.tolerance(tol)
+    return _svd_decompose(E, tol, check)
+
+
+def _svd_decompose(E, tol=v.DEFAULT_TOL, check=True):
+    """:func:`svd_decompose` of a float64 (..., 3, 3) array and a checked ``tol``; it tests the values of ``E``."""
     x, _, e, lead, _ = v.essential_rows(E, tol, check)
     U, S, Vt = np.linalg.svd(x.T.reshape(lead + (3, 3)))
     U[..., :, 2] *= np.where(np.linalg.det(U) < 0, -1.0, 1.0)[..., None]

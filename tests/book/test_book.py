@@ -152,9 +152,11 @@ def test_every_link_to_a_theorem_box_names_it():
         assert not same, f"{stem}: the link text of {same[:3]} is its label, which shows only the kind of box"
 
 
-#: Each chapter with a module of the same name, as book/06-baseline.ipynb has horn/baseline.py.
-CHAPTER_MODULES = {p.stem: re.sub(r"^\d\d-", "", p.stem).replace("-", "_") for p in sorted(BOOK.glob("*.ipynb"))
-                   if (ROOT / "horn" / (re.sub(r"^\d\d-", "", p.stem).replace("-", "_") + ".py")).exists()}
+#: Each chapter with a module or a package of the same name, as book/06-baseline.ipynb has horn/baseline.py and
+#: book/13-least-squares.ipynb has horn/least_squares/.
+CHAPTER_MODULES = {p.stem: name for p in sorted(BOOK.glob("*.ipynb"))
+                   if (name := re.sub(r"^\d\d-", "", p.stem).replace("-", "_"))
+                   and ((ROOT / "horn" / f"{name}.py").exists() or (ROOT / "horn" / name / "__init__.py").exists())}
 
 
 def test_the_api_page_documents_every_public_name():
@@ -179,7 +181,8 @@ def test_every_chapter_ends_with_the_functions_it_explains():
         assert len(boxes) == 1, f"{stem} has {len(boxes)} 'Functions in this chapter' boxes"
         names = re.findall(r"\{py:obj\}`horn\.(\w+)`", boxes[0])
         assert names and set(names) <= set(horn.__all__), f"{stem}: {names}"
-        own = {n for n in horn.__all__ if getattr(getattr(horn, n), "__module__", "") == f"horn.{module}"}
+        home = lambda n: getattr(getattr(horn, n), "__module__", "") + "."     # horn.least_squares.steps.
+        own = {n for n in horn.__all__ if home(n).startswith(f"horn.{module}.")}
         assert own <= set(names), f"{stem} does not list {sorted(own - set(names))}"
 
 

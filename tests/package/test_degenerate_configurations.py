@@ -1,4 +1,5 @@
-"""horn.degenerate_configurations: what the package detects when ray pairs do not fix the pose."""
+"""horn.degenerate_configurations: what the package detects when ray pairs do not fix the pose, and a plane's two
+poses."""
 import warnings
 
 import numpy as np
@@ -9,9 +10,10 @@ import horn
 
 
 def _planar(seed, n=20):
+    """A general scene, and the points and right rays of a scene with its pose whose points lie on z = 4."""
     s = horn.synthetic_scene(seed, n)
-    P = s.l * 4.0                                     # every point moved along its left ray onto z = 4
-    return s, P, (P - s.b) @ s.R
+    p = horn.synthetic_scene(seed, n, b=s.b, R=s.R, plane=[0.0, 0.0, 1.0, 4.0])
+    return s, p.points, p.r
 
 
 @given(st.integers(0, 10_000))
@@ -272,3 +274,84 @@ def test_synthetic_scene_puts_its_points_on_a_plane_and_near_it_with_a_relief():
         horn.synthetic_scene(1, 5, b=[1.0, 0.0, 0.0], plane=[1.0, 0.0, 0.05, 0.5])    # between the centres
     with pytest.raises(ValueError, match="on the plane; choose"):
         horn.synthetic_scene(1, 5, plane=[0.0, 0.0, 1.0, -5.0])                         # behind the cameras
+
+
+def _plane_pose(rng):
+    """A random pose and plane n . x = 1 (right coordinates) whose homography has det H > 0.05."""
+    while True:
+        R, b, n = horn.random_rotation(rng), rng.normal(size=3), rng.normal(size=3) * 0.5
+        if 1 + n @ R.T @ b > 0.05:
+            return R, b, n
+
+
+@given(st.integers(0, 10_000))
+def test_second_planar_pose_is_the_other_pose_of_poses_from_homography(seed):
+    """Of the four candidates, one pair has the given rotation and one the second pose's, with t n^T = b2 n2^T."""
+    R, b, n = _plane_pose(np.random.default_rng(seed))
+    R2, b2, n2 = horn.second_planar_pose(R, b, n)
+    H = R + np.outer(b, n)
+    assert np.allclose(R2 + np.outer(b2, n2), H, atol=1e-12 * np.abs(H).max())
+    assert np.allclose(R2 @ R2.T, np.eye(3), atol=1e-9) and np.linalg.det(R2) > 0
+    poses = horn.poses_from_homography(H)
+    scale = np.linalg.svd(H, compute_uv=False)[1]                  # poses_from_homography's H is H / scale
+    products = poses.t[:, :, None] * poses.n[:, None, :]
+    for Rk, bk, nk in ((R, b, n), (R2, b2, n2)):
+        assert any(np.allclose(poses.R[k], Rk, atol=1e-7)
+                   and np.allclose(products[k] * scale, np.outer(bk, nk), atol=1e-7) for k in range(4))
+
+
+@given(st.integers(0, 10_000))
+def test_second_planar_pose_is_an_involution_and_depends_on_b_and_n_through_b_n_transposed(seed):
+    rng = np.random.default_rng(seed)
+    R, b, n = _plane_pose(rng)
+    R2, b2, n2 = horn.second_planar_pose(R, b, n)
+    R3, b3, n3 = horn.second_planar_pose(R2, b2, n2)
+    assert np.allclose(R3, R, atol=1e-9) and np.allclose(b3, b, atol=1e-9 * np.abs(b).max())
+    assert np.allclose(n3, n, atol=1e-9 * np.abs(n).max())
+    c = 2.0 ** rng.integers(-300, 300) * rng.uniform(0.5, 1.0)     # (b / c, c n) has the same H, and n2 = w
+    R4, b4, n4 = horn.second_planar_pose(R, b / c, c * n)           # turns into w / c
+    assert np.allclose(R4, R2, atol=1e-12) and np.allclose(b4 / c, b2, rtol=0, atol=1e-12 * np.abs(b2).max())
+    assert np.allclose(n4 * c, n2, rtol=0, atol=1e-12 * np.abs(n2).max())
+
+
+def test_second_planar_pose_is_the_first_only_for_a_baseline_along_the_normal():
+    R, n = horn.rodrigues([1.0, 2.0, 3.0], 0.4), np.array([0.1, -0.2, 0.3])
+    R2, b2, n2 = horn.second_planar_pose(R, 0.7 * R @ n, n)       # b along R n
+    assert np.allclose(R2, R, atol=1e-12) and np.allclose(np.outer(b2, n2), 0.7 * np.outer(R @ n, n), atol=1e-12)
+    R2, _, _ = horn.second_planar_pose(R, R @ n + [0.1, 0.0, 0.0], n)
+    assert horn.rotation_error(R2, R) > 1e-3
+
+
+def test_second_planar_pose_of_a_stack_is_that_of_each_member_and_broadcasts():
+    rng = np.random.default_rng(7)
+    R, b, n = (np.stack(x) for x in zip(*(_plane_pose(rng) for _ in range(6))))
+    stacked = horn.second_planar_pose(R.reshape(2, 3, 3, 3), b.reshape(2, 3, 3), n.reshape(2, 3, 3))
+    for k in range(6):
+        alone = horn.second_planar_pose(R[k], b[k], n[k])
+        for got, one in zip(stacked, alone):
+            assert np.array_equal(got.reshape((6,) + one.shape)[k], one)
+    shared = horn.second_planar_pose(R[0], b, n[0] * 0.1)           # one rotation and normal, six baselines
+    assert shared[0].shape == (6, 3, 3) and shared[1].shape == shared[2].shape == (6, 3)
+    assert np.array_equal(shared[0][4], horn.second_planar_pose(R[0], b[4], n[0] * 0.1)[0])
+
+
+def test_second_planar_pose_refuses_bad_input_and_names_the_member():
+    R, b, n = horn.rodrigues([0, 1, 0], 0.25), np.array([0.5, 0.0, 0.1]), np.array([0.0, 0.1, 0.25])
+    with pytest.raises(ValueError, match="R is not orthonormal"):
+        horn.second_planar_pose(2 * R, b, n)
+    with pytest.raises(ValueError, match="R has determinant -1"):
+        horn.second_planar_pose(-R, b, n)
+    with pytest.raises(ValueError, match="b contains NaN"):
+        horn.second_planar_pose(R, [np.nan, 0, 0], n)
+    with pytest.raises(ValueError, match=r"n must have shape \(\.\.\., 3\)"):
+        horn.second_planar_pose(R, b, n[:2])
+    with pytest.raises(ValueError, match="do not broadcast"):
+        horn.second_planar_pose(R, np.stack([b, b]), np.stack([n, n, n]))
+    with pytest.raises(ValueError, match=r"w = .* is zero \(first at stack index \(1,\)\)"):
+        horn.second_planar_pose(R, np.stack([b, np.zeros(3)]), n)              # no baseline
+    with pytest.raises(ValueError, match=r"b n\^T is too large \(first at stack index \(1,\)\)"):
+        horn.second_planar_pose(R, np.stack([b, 1e200 * b]), 1e-99 * n)    # the plane 1e-99 from the right centre
+    u = R.T @ b
+    through = -u / (u @ u)                                                      # n . (-u) = 1: the left centre
+    with pytest.raises(ValueError, match=r"det H = 1 \+ n \. R\^T b is zero \(first at stack index \(0,\)\)"):
+        horn.second_planar_pose(R, b, np.stack([through, n]))

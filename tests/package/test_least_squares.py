@@ -55,7 +55,7 @@ def test_agrees_with_scipy_least_squares_on_the_same_cost(seed, weights):
     def residuals(x):
         b, R = pose(x)
         t = horn.coplanarity_terms(lu, ru, b, R)[0]
-        return t * np.sqrt(horn.horn_weights(lu, ru, b, R)) if weights == "horn" else t
+        return t * np.sqrt(horn.horn_weights(lu, ru, b, R)) if weights == "angles" else t
 
     res = least_squares(residuals, np.full(5, 1e-12), method="lm", xtol=1e-15, ftol=1e-15, gtol=1e-15)
     b, R = pose(res.x)
@@ -314,13 +314,8 @@ def test_a_pair_close_to_the_baseline_but_above_rounding_is_weighted():
 def _planar(seed, n=50, sigma_px=1.0):
     """A scene whose points lie on one plane in front of both cameras, with pixel noise."""
     rng = np.random.default_rng(seed)
-    s = horn.synthetic_scene(rng, 3 * n)
-    normal = np.append(rng.uniform(-0.8, 0.8, 2), 1.0)        # the plane normal . P = 5: left depths 2.8 to 25
-    P = s.l * (5.0 / (s.l @ normal))[:, None]
-    Pr = (P - s.b) @ s.R
-    keep = np.flatnonzero(Pr[:, 2] > 0.1)[:n]
-    assert keep.size == n and (P[keep, 2] > 0).all()
-    s = s._replace(points=P[keep], l=s.l[keep], r=Pr[keep] / Pr[keep, 2:])
+    plane = np.append(rng.uniform(-0.8, 0.8, 2), [1.0, 5.0])  # the plane normal . P = 5: left depths 2.8 to 25
+    s = horn.synthetic_scene(rng, n, plane=plane)
     l = horn.rays_from_pixels(horn.pixels_from_rays(s.l, K) + rng.normal(0, sigma_px, (n, 2)), K)
     r = horn.rays_from_pixels(horn.pixels_from_rays(s.r, K) + rng.normal(0, sigma_px, (n, 2)), K)
     return s, l, r
@@ -420,16 +415,20 @@ def _cost(fit):
 @pytest.mark.parametrize("make", [_noisy, _planar], ids=["general", "planar"])
 def test_horn_relative_orientation_finds_the_lowest_cost_from_no_guess(make):
     """100 scenes of each kind, 1 px, the right camera's axes turned by a random rotation Q (so that the
-    true rotation R Q is anywhere): never worse than Horn's iteration started from the true pose."""
+    true rotation R Q is anywhere): never worse than Horn's iteration started from the true pose.  On a plane
+    the iteration can creep along a flat valley: in one of these planar scenes (seed 62) the start that reaches
+    the lowest cost takes 129 iterations, and within the default 100 the fit keeps another minimum of higher
+    cost, so the planar scenes are given 300."""
     scenes = [make(seed, 50) for seed in range(100)]
+    max_iter = 300 if make is _planar else 100
     Q = horn.random_rotation(0, 100)
     l = np.stack([x[1] for x in scenes])
     r = np.einsum("kji,knj->kni", Q, np.stack([x[2] for x in scenes]))          # Q^T r
     R_true = np.stack([x[0].R for x in scenes]) @ Q
-    fit = horn.horn_relative_orientation(l, r)
-    truth = horn.horn_relative_orientation(l, r, R0=R_true)
+    fit = horn.horn_relative_orientation(l, r, max_iter=max_iter)
+    truth = horn.horn_relative_orientation(l, r, R0=R_true, max_iter=max_iter)
     assert (_cost(fit) <= _cost(truth) * (1 + 1e-6)).all()
-    assert ((fit.start >= 0) & (fit.start < 60)).all() and (fit.iterations <= 100).all()
+    assert ((fit.start >= 0) & (fit.start < 60)).all() and (fit.iterations <= max_iter).all()
     # of the four poses of equal cost, the one with the most pairs in front
     b, R = fit.b, fit.R
     FR = (2 * b[:, :, None] * b[:, None, :] - np.eye(3)) @ R
@@ -714,12 +713,12 @@ def test_bundle_adjust_meets_a_block_that_rounding_leaves_indefinite_with_more_d
     def once(V):
         calls.append(1)
         return real(V) & (len(calls) > 1)
-    monkeypatch.setattr(horn.least_squares, "_positive_definite", once)
+    monkeypatch.setattr(horn.least_squares.bundle_adjustment, "_positive_definite", once)
     fit = horn.bundle_adjust(p_l, p_r, K)
     # the two take other paths and stop by the rule ftol = 1e-12: each lies within sqrt(ftol (n - 5)),
     # under 1e-5, standard errors (about 1e-3 here, for 1 px of noise) of the minimum
     assert np.abs(fit.R - expected.R).max() < 2e-8 and np.abs(fit.b - expected.b).max() < 2e-8
-    monkeypatch.setattr(horn.least_squares, "_positive_definite", lambda V: np.zeros(V.shape[:-2], dtype=bool))
+    monkeypatch.setattr(horn.least_squares.bundle_adjustment, "_positive_definite", lambda V: np.zeros(V.shape[:-2], dtype=bool))
     with pytest.raises(ValueError, match="normal equations are singular"):
         horn.bundle_adjust(p_l, p_r, K)
 
@@ -728,3 +727,34 @@ def test_positive_definite_blocks_are_told_from_singular_and_indefinite_ones():
     V = np.array([np.eye(3), np.diag([1.0, 1.0, 0.0]), np.diag([1.0, 1.0, -1.0]), [[1, 1, 0], [1, 1, 0], [0, 0, 1.0]],
                   np.diag([1e6, 1e-6, 1.0]), [[1, 2, 2], [2, 1, 2], [2, 2, 1.0]]])   # the last: eigenvalues -1, -1, 5
     assert horn.least_squares._positive_definite(V).tolist() == [True, False, False, False, True, False]
+
+
+@pytest.mark.parametrize("make", [_noisy, _planar], ids=["general", "planar"])
+def test_the_eight_point_starts_alone_keep_the_fit_that_the_rule_keeps_of_their_four_fits(make):
+    """``starts="eight-point"`` against the four solutions fitted one by one and chosen by the book's rule, most
+    pairs in front and then the lowest cost; on planar scenes the default starts add the homography's poses."""
+    homography = 0
+    for seed in range(20):
+        _, l, r = make(seed, 50)
+        fit8 = horn.relative_orientation(l, r, starts="eight-point")
+        sol = horn.four_solutions(horn.nearest_essential(horn.eight_point(l, r)))
+        each = horn.relative_orientation(l, r, b0=sol.b, R0=sol.R)
+        best = min(range(4), key=lambda j: (-each.in_front[j], _cost(each)[j]))
+        assert 0 <= fit8.start < 4 and fit8.in_front == each.in_front[best]
+        assert abs(_cost(fit8) - _cost(each)[best]) <= 1e-6 * _cost(each)[best]
+        assert np.abs(fit8.R - each.R[best]).max() < 1e-6 and np.abs(fit8.b - each.b[best]).max() < 1e-6
+        homography += int(horn.relative_orientation(l, r).start >= 4)
+    assert (homography > 0) == (make is _planar)
+
+
+def test_one_weighting_has_one_name():
+    """Horn's weights are ``"angles"`` in both ray fits; the old name of the exact-cost fit is refused."""
+    _, l, r = _noisy(0)
+    assert set(horn.least_squares.WEIGHTS) <= set(horn.least_squares.HORN_WEIGHTS)
+    with pytest.raises(ValueError, match="weights must be one of 'angles', 'none', got 'horn'"):
+        horn.relative_orientation(l, r, weights="horn")
+    with pytest.raises(ValueError, match="starts must be one of 'closed-form', 'eight-point', got 'all'"):
+        horn.relative_orientation(l, r, starts="all")
+    fit = horn.relative_orientation(l, r, weights="angles")
+    assert np.allclose(fit.residuals, horn.coplanarity_terms(*(_unit(x) for x in (l, r)), fit.b, fit.R)[0]
+                       * np.sqrt(horn.horn_weights(_unit(l), _unit(r), fit.b, fit.R)), atol=1e-12)

@@ -1,4 +1,5 @@
-"""horn.scene: the errors of an estimated pose against the true one, which every experiment of the book reports."""
+"""horn.scene: the errors of an estimated pose against the true one, which every experiment of the book reports, and
+the planar scenes of the experiments."""
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
@@ -63,3 +64,25 @@ def test_stacks_that_do_not_broadcast_are_named():
         horn.rotation_error(R, horn.random_rotation(1, size=5))
     with pytest.raises(ValueError, match=r"stack shapes of b \(2,\), b_true \(3,\) do not broadcast"):
         horn.baseline_error(np.ones((2, 3)), np.ones((3, 3)))
+
+
+@given(st.integers(0, 10_000), st.floats(-0.8, 0.8), st.floats(-0.8, 0.8), st.floats(2.0, 20.0))
+def test_a_planar_scene_lies_on_its_plane_in_front_of_both_cameras(seed, a, c, d):
+    """Every point on n . P = d, in front of the left camera and 0.1 or more in front of the right one, its rays
+    along it with unit z, and the pose that of the rays: the eight-point system has the rank of a plane."""
+    plane = np.array([a, c, 1.0, d])
+    s = horn.synthetic_scene(seed, 12, plane=plane)
+    assert s.points.shape == (12, 3) and np.abs(s.points @ plane[:3] / d - 1).max() < 1e-12
+    assert (s.points[:, 2] > 0).all() and ((s.points - s.b) @ s.R)[:, 2].min() >= 0.1 - 1e-12
+    assert np.allclose(s.l[:, 2], 1) and np.allclose(s.r[:, 2], 1) and np.allclose(s.l * s.points[:, 2:], s.points)
+    assert np.allclose(s.E, horn.essential(s.b, s.R))
+    assert np.abs(horn.coplanarity_residual(s.l, s.r, s.b, s.R)).max() < 1e-12
+    assert int(horn.eight_point_rank(s.l, s.r)[0]) == 6
+
+
+def test_a_plane_moves_the_points_of_the_same_draw_along_their_left_rays():
+    """The plane takes the place of the depths: a seed gives the same left rays with a plane as without one, where
+    the right camera sees every point either way."""
+    free = horn.synthetic_scene(3, 10, b=[1.0, 0.0, 0.0], R=np.eye(3), depth=(2.0, 3.0))
+    flat = horn.synthetic_scene(3, 10, b=[1.0, 0.0, 0.0], R=np.eye(3), depth=(2.0, 3.0), plane=[0.0, 0.0, 1.0, 5.0])
+    assert np.allclose(flat.l, free.l, rtol=1e-15) and np.allclose(flat.points[:, 2], 5.0)

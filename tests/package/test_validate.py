@@ -298,6 +298,7 @@ _FUZZ = {
     "critical_surface_points": lambda E, v, w, L, M, q, x: horn.critical_surface_points(v, _rotation(q), w, np.eye(3), L),
     "rotation_only": lambda E, v, w, L, M, q, x: horn.rotation_only(L, M),
     "homography_from_rays": lambda E, v, w, L, M, q, x: horn.homography_from_rays(L, M),
+    "second_planar_pose": lambda E, v, w, L, M, q, x: horn.second_planar_pose(_rotation(q), v, w),
     "poses_from_homography": lambda E, v, w, L, M, q, x: horn.poses_from_homography(E),
     "rectified_truth": lambda E, v, w, L, M, q, x: horn.rectified_truth(L[:, :2], E, x, w[0], v[0], invalid="nan"),
     "to_opencv": lambda E, v, w, L, M, q, x: horn.to_opencv(v, _rotation(q)),
