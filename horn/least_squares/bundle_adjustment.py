@@ -207,9 +207,8 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
     """Two-view bundle adjustment: the pose and the points that minimise the reprojection error in pixels.
 
     Minimises ``sum_k |pi(K_l X_k) - p_l,k|^2 + |pi(K_r R^T (X_k - b)) - p_r,k|^2`` over the unit ``b``, the
-    rotation ``R`` and the points ``X_k`` in left coordinates (eqs 1-5), the maximum-likelihood estimate for
-    equal Gaussian pixel noise.  The points start at the midpoints of the rays under the start pose, and
-    the fit ends at a local minimum on the start's side of ``b``.  Chapter 13: :ref:`ls-bundle-adjustment`.
+    rotation ``R`` and the points ``X_k`` in left coordinates (eqs 1-5): maximum likelihood for equal Gaussian
+    pixel noise, to a local minimum on the start's side of ``b``.  Chapter 13: :ref:`ls-bundle-adjustment`.
 
     Parameters
     ----------
@@ -219,7 +218,9 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
         Camera matrices; ``K_r`` defaults to ``K_l``.  Stack shapes broadcast with the pixels'.
     b0, R0 : array_like, optional
         A start, (..., 3) and (..., 3, 3), both or neither; default :func:`relative_orientation` of the rays.
-    max_iter, ftol, gtol, xtol : int, float
+    max_iter : int
+        Iterations before a member that has not converged raises.
+    ftol, gtol, xtol : float
         As :func:`relative_orientation`; a point's step counts relative to the point where that is above 1.
 
     Returns
@@ -230,9 +231,8 @@ def bundle_adjust(p_l, p_r, K_l, K_r=None, b0=None, R0=None, max_iter=100, ftol=
     Raises
     ------
     ValueError
-        For bad pixels, cameras, options or start, fewer than 5 pairs (8 without a start), a ray pair parallel
-        under the start, a point reaching a camera's plane ``z = 0``, normal equations not positive definite
-        however damped, or a member that does not converge; naming the member.
+        For bad input, fewer than 5 pairs (8 without a start), a pair parallel under the start, a point on a
+        camera's plane ``z = 0``, normal equations never positive definite however damped, or no convergence.
 
     Examples
     --------

@@ -207,20 +207,20 @@ def relative_orientation(l, r, b0=None, R0=None, weights="angles", starts="close
     starts : str
         Without ``b0``, ``"closed-form"``: the eight-point solutions, the homography's poses near rank 6, Horn's
         method where neither exists; ``"eight-point"``: the eight-point solutions alone (or Horn's method).
-    max_iter, ftol, gtol, xtol : int, float
-        Iterations allowed, and the tolerances of the stopping rule.
+    max_iter : int
+        Iterations before a member that has not converged raises.
+    ftol, gtol, xtol : float
+        The stopping rule's relative change of the cost, gradient cosine and step (radians).
 
     Returns
     -------
     Orientation
-        ``(b, R, residuals, iterations, start, in_front)``; ``start`` 0-3 an eight-point solution (or Horn's
-        method's pose), 4-5 a homography's, -1 the one given.
+        ``(b, R, residuals, iterations, start, in_front)``; ``start`` numbers the start kept, -1 one given.
 
     Raises
     ------
     ValueError
-        For bad input, too few pairs, a pair along the baseline, rays that fix no pose, or a member that
-        does not converge; naming the member.
+        For bad input, too few pairs, a pair along the baseline, rays that fix no pose, or no convergence.
 
     Examples
     --------

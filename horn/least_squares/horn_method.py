@@ -285,10 +285,9 @@ def _weighted_residuals(l, r, b, R, weights):
 def horn_relative_orientation(l, r, R0=None, starts=None, weights="angles", max_iter=100, xtol=1e-10):
     """Horn's relative orientation, with the weights held fixed for each step, from no initial guess.
 
-    From each start rotation, the closed-form baseline (:func:`baseline_from_rotation`), then
-    :func:`horn_iterate`.  Of the starts that settle it keeps the lowest cost ``sum_k w_k t_k^2`` (within a
-    relative 1e-9, then the most pairs in front, then the first start), and of its four poses of equal
-    cost the one with the most pairs in front.  Chapter 13: :ref:`ls-horn-method`.
+    From each start rotation, its closed-form baseline, then :func:`horn_iterate`.  Of the starts that settle
+    it keeps the lowest cost ``sum_k w_k t_k^2`` (within a relative 1e-9, then the most pairs in front, then
+    the first), and of its four poses of equal cost the one most in front.  Chapter 13: :ref:`ls-horn-method`.
 
     Parameters
     ----------
@@ -300,8 +299,10 @@ def horn_relative_orientation(l, r, R0=None, starts=None, weights="angles", max_
         The ``k >= 1`` start rotations without ``R0``, (k, 3, 3); default the 60 :func:`icosahedral_rotations`.
     weights : str
         ``"angles"``: :func:`horn_weights`; ``"pixels"``: :func:`pixel_weights`; ``"none"``: all alike.
-    max_iter, xtol : int, float
-        Iterations allowed to each start, and the step (radians) at which it has settled.
+    max_iter : int
+        Iterations allowed to each start.
+    xtol : float
+        Settled when the largest component of a step (radians) is at most this.
 
     Returns
     -------
@@ -315,8 +316,7 @@ def horn_relative_orientation(l, r, R0=None, starts=None, weights="angles", max_
 
     Examples
     --------
-    >>> s = synthetic_scene(4, 30)
-    >>> fit = horn_relative_orientation(s.l, s.r)
+    >>> s = synthetic_scene(4, 30); fit = horn_relative_orientation(s.l, s.r)
     >>> bool(np.allclose(fit.b, s.b / np.linalg.norm(s.b)) and np.allclose(fit.R, s.R)), int(fit.in_front)
     (True, 30)
     """
