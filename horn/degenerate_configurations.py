@@ -306,7 +306,8 @@ def poses_from_homography(H):
     Scaled by its middle singular value, signed so that ``det H > 0``, ``H`` gives two poses, each also with
     ``(-t, -n)``: the four of OpenCV's ``decomposeHomographyMat``, the two with ``n_3 >= 0`` first (the larger
     ``n_1`` first), then those with ``-t``, ``-n`` (:ref:`degen-homography`); depths choose (:func:`horn.in_front`,
-    ``b = t``).
+    ``b = t``).  The sign assumes both centres on the side of the plane they see; for cameras on opposite sides
+    (``det(R + t n^T) < 0``) no candidate is the pose.
 
     Parameters
     ----------
@@ -385,19 +386,25 @@ def second_planar_pose(R, b, n):
 
     Parameters
     ----------
-    R, b, n : array_like, shape (..., 3, 3), (..., 3), (..., 3)
-        Rotations (right coordinates to left), baselines (left coordinates) and the planes' normals over their
-        distances from the right centre (right coordinates); the leading dimensions broadcast.
+    R : array_like, shape (..., 3, 3)
+        Rotations, right coordinates to left.
+    b : array_like, shape (..., 3)
+        Baselines, in left coordinates.
+    n : array_like, shape (..., 3)
+        The planes' normals over their distances from the right centre, in right coordinates, not zero.
+        The leading dimensions of the three broadcast.
 
     Returns
     -------
-    R2, b2, n2 : ndarray, shape (..., 3, 3), (..., 3), (..., 3)
+    R2, b2, n2 : ndarray
+        Shapes (..., 3, 3), (..., 3) and (..., 3).
 
     Raises
     ------
     ValueError
-        For a bad ``R``, ``b`` or ``n``, stacks that do not broadcast, ``|b| |n|`` above about 1e100, or ``w`` or
-        ``det H = 1 + n . u`` zero to 1e-12 (``b = 0``; the plane through the left centre), naming the member.
+        For a bad ``R``, ``b`` or ``n``, stacks that do not broadcast, ``|b| |n|`` above about 1e100, ``w`` zero to
+        1e-12 (``b = 0``, or centres that mirror each other in the plane) or ``det H = 1 + n . u`` (the plane
+        through the left centre), naming the member.
 
     Examples
     --------
@@ -407,7 +414,7 @@ def second_planar_pose(R, b, n):
     (True, True)
     """
     R = v.rotations(R, "R")
-    b, n = v.vectors(b, "b"), v.vectors(n, "n")
+    b, n = v.vectors(b, "b"), v.vectors(n, "n", nonzero="n . x = 1 is no plane")
     v.stacks(("R", R.shape[:-2]), ("b", b.shape[:-1]), ("n", n.shape[:-1]))
     return _second_planar_pose(R, b, n)
 
@@ -426,8 +433,8 @@ def _second_planar_pose(R, b, n):
     w = u + (0.5 * uu)[..., None] * n
     ww = ew.dot(w, w)
     v.require(~(np.sqrt(ww) > 1e-12 * (np.sqrt(uu) + 0.5 * uu * np.sqrt(nn))),
-              "w = R^T b + |b|^2 n / 2 is zero{at} (to 1e-12 of its terms), as for b = 0: the plane has no second "
-              "pose to give")
+              "w = R^T b + |b|^2 n / 2 is zero{at} (to 1e-12 of its terms), as for b = 0 or for centres that are each "
+              "other's mirror images in the plane: the plane has no second pose to give")
     det = 1.0 + ew.dot(n, u)
     v.require(~(np.abs(det) > 1e-12 * (1.0 + np.sqrt(uu * nn))),
               "det H = 1 + n . R^T b is zero{at} (to 1e-12): the plane n . x = 1 passes through the left camera's "

@@ -140,14 +140,19 @@ def synthetic_scene(rng=None, n=20, b=None, R=None, depth=(2.0, 10.0), fov=1.0, 
 
     Parameters
     ----------
-    rng, n : numpy.random.Generator or int or None, int
+    rng : numpy.random.Generator or int or None
+    n : int
     b, R : array_like, optional
         Shapes (3,) and (3, 3); default a random unit vector, a random rotation of at most 0.5 rad (right to left).
-    depth, fov : (float, float), float
-        Depths ``0 < near <= far`` (unused with a plane); the width of the view at unit depth, ``> 0``.
-    plane, relief : array_like or None, float
+    depth : (float, float)
+        Depths ``0 < near <= far`` (unused with a plane).
+    fov : float
+        The width of the view at unit depth, ``> 0``.
+    plane : array_like, optional
         ``(n1, n2, n3, d)``, the plane ``n . P = d`` (left coordinates), ``n, d != 0``, both centres strictly on one
-        side (a ray that meets it behind is dropped); the relief, 0 (flat) to 0.99, only with a plane.
+        side (a ray that meets it behind is dropped).
+    relief : float
+        0 (flat) to 0.99, only with a plane.
 
     Returns
     -------

@@ -194,7 +194,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="angles", starts="close
     """The least-squares baseline and rotation from ray pairs: the exact cost ``sum_k t_k^2 / D_k`` (eqs 2-5).
 
     A local minimum over unit ``b`` and rotations ``R``; the starts, the choice among them and the stopping
-    rule are those of chapter 13, :ref:`ls-exact-cost`.
+    rule are those of chapter 13, :ref:`ls-exact-cost-rules`.
 
     Parameters
     ----------
@@ -220,7 +220,7 @@ def relative_orientation(l, r, b0=None, R0=None, weights="angles", starts="close
     Raises
     ------
     ValueError
-        For bad input, too few pairs, a pair along the baseline, rays that fix no pose, or no convergence.
+        For bad input, too few pairs, a pair along the baseline, rays that fix no pose, or where no start converges.
 
     Examples
     --------

@@ -32,7 +32,7 @@ def _unweighted(D, t, size):
 
 
 class Orientation(NamedTuple):
-    """The result of :func:`relative_orientation`."""
+    """The result of :func:`relative_orientation` and of :func:`horn_relative_orientation`."""
 
     b: np.ndarray
     """Unit baseline, (..., 3), in left camera coordinates."""
@@ -41,12 +41,14 @@ class Orientation(NamedTuple):
     residuals: np.ndarray
     """The weighted residuals ``sqrt(w_k) t_k``, (..., n), whose squares sum to the cost."""
     iterations: np.ndarray
-    """Levenberg-Marquardt iterations of the fit kept, counting the start and each step taken that did not end the fit, (...)."""
+    """Iterations of the fit kept, (...), Levenberg-Marquardt's (the start and each step taken that did not end the fit)
+    or Horn's."""
     start: np.ndarray
-    """The start the fit kept, (...).  0-3 is one of the four solutions of the eight-point estimate (in the
-    order of :func:`horn.four_solutions`), or 0 for Horn's method's pose where the system has rank below 8
-    and the homography gives none; 4 or 5 is one of the two poses of the rays' homography (near-planar
-    scenes); -1 is a start given as ``b0``, ``R0``."""
+    """The start the fit kept, (...).  Of :func:`relative_orientation`: 0-3 one of the four solutions of the
+    eight-point estimate (in the order of :func:`horn.four_solutions`), or 0 for Horn's method's pose where the
+    system has rank below 8 and the homography gives none; 4 or 5 one of the two poses of the rays' homography
+    (near-planar scenes).  Of :func:`horn_relative_orientation`: the index of its start rotation.  -1 for a start
+    given."""
     in_front: np.ndarray
     """How many ray pairs the fitted pose puts in front of both cameras (:func:`horn.in_front`), (...)."""
 

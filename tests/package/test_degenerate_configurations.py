@@ -355,3 +355,8 @@ def test_second_planar_pose_refuses_bad_input_and_names_the_member():
     through = -u / (u @ u)                                                      # n . (-u) = 1: the left centre
     with pytest.raises(ValueError, match=r"det H = 1 \+ n \. R\^T b is zero \(first at stack index \(0,\)\)"):
         horn.second_planar_pose(R, b, np.stack([through, n]))
+    with pytest.raises(ValueError, match=r"n is zero \(first at stack index \(1,\)\): n \. x = 1 is no plane"):
+        horn.second_planar_pose(R, b, np.stack([n, np.zeros(3)]))
+    mirror = -2 * n / (n @ n)                                       # u = -2 n / |n|^2: the centres mirror each other
+    with pytest.raises(ValueError, match=r"w = .* is zero \(first at stack index \(1,\)\).*mirror"):
+        horn.second_planar_pose(R, np.stack([b, R @ mirror]), n)
